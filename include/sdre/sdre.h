@@ -1,6 +1,7 @@
 /** @file sdre.h @brief Umbrella header of the SDRE core. */
 #ifndef SDRE_H
 #define SDRE_H
+#include "sdre_version.h"
 #include "sdre_status.h"
 #include "sdre_model.h"
 #include "sdre_linalg.h"

@@ -39,7 +39,7 @@ endif()
 
 add_library(sdre_port_ds1103 STATIC ${_ds1103_sources})
 target_include_directories(sdre_port_ds1103 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                                   ${PROJECT_SOURCE_DIR}/include/sdre
+                                                   ${SDRE_CORE_INCLUDE_DIRS}
                                                    ${_ds1103_rtlib_includes})
 target_compile_definitions(sdre_port_ds1103 PUBLIC ${_ds1103_rtlib_defs})
 target_compile_options(sdre_port_ds1103 PRIVATE ${_ds1103_flags})
@@ -53,7 +53,7 @@ if(NOT DS1103_RTLIB_DIR AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   set_target_properties(sdre_port_ds1103_c90 PROPERTIES C_STANDARD 90 C_EXTENSIONS OFF)
   target_include_directories(sdre_port_ds1103_c90 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(sdre_port_ds1103_c90 SYSTEM PRIVATE
-                             ${PROJECT_SOURCE_DIR}/include/sdre ${_ds1103_rtlib_includes})
+                             ${SDRE_CORE_INCLUDE_DIRS} ${_ds1103_rtlib_includes})
   target_compile_options(sdre_port_ds1103_c90 PRIVATE ${_ds1103_flags} -pedantic-errors)
 endif()
 
