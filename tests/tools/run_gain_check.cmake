@@ -1,4 +1,4 @@
-# Runs sdre-gain on a reference file and checks its output with the reference's checker:
+# Runs sdre-gain on a reference file and checks its output with sdre-check-gains:
 #   cmake -DGAIN=... -DREF=... -DCHECKER=... -DOUT=... -DMAX_E=... [-DMETHOD=...] -P this
 set(args --input ${REF})
 if(METHOD)
@@ -8,7 +8,7 @@ execute_process(COMMAND ${GAIN} ${args} OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "sdre-gain exited with ${rc}")
 endif()
-execute_process(COMMAND ${PYTHON} ${CHECKER} ${REF} ${OUT} ${MAX_E} RESULT_VARIABLE rc)
+execute_process(COMMAND ${CHECKER} reference ${REF} ${OUT} ${MAX_E} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "check_gains.py: output outside e <= ${MAX_E} or a status differs")
+  message(FATAL_ERROR "sdre-check-gains: output outside e <= ${MAX_E} or a status differs")
 endif()

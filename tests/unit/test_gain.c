@@ -89,7 +89,7 @@ static void test_warm_equals_cold(void **state)
         sdre_gain_ws_init(&cold);
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_STRUCTURED, &warm, Kw), SDRE_OK);
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_STRUCTURED, &cold, Kc), SDRE_OK);
-        assert_true(control_action_error(Kw, Kc) <= 1e-13);
+        assert_true(sdre_reference_error(Kw, Kc) <= 1e-13);
         if (step > 0) assert_true(warm.structured.sweeps <= cold.structured.sweeps);
     }
 }
@@ -108,7 +108,7 @@ static void test_generic_near_dead_band_edge(void **state)
     sdre_gain_ws_init(&ws);
     assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_STRUCTURED, &ws, Ks), SDRE_OK);
     assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_GENERIC, &ws, Kg), SDRE_OK);
-    assert_true(control_action_error(Kg, Ks) <= 1e-6);
+    assert_true(sdre_reference_error(Kg, Ks) <= 1e-6);
 }
 
 static void test_structured_statuses(void **state)

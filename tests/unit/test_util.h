@@ -20,18 +20,7 @@
         }                                                                                      \
     } while (0)
 
-/* The reference data's metric (../shared/reference/README.md): error of the control action over
- * the envelope, e = max_i |K_i - K*_i| s_i / sum_j |K*_j| s_j. */
-static inline double control_action_error(const double *K, const double *K_ref)
-{
-    static const double s[5] = {2.2, 0.2, 6e6, 5000.0, 10.0};
-    double num = 0.0, den = 0.0;
-    int i;
-    for (i = 0; i < 5; ++i) {
-        num = fmax(num, fabs(K[i] - K_ref[i]) * s[i]);
-        den += fabs(K_ref[i]) * s[i];
-    }
-    return num / den;
-}
+/* The reference metric e (sdre_reference_error), shared with the golden and target tests. */
+#include "sdre_reference.h"
 
 #endif
