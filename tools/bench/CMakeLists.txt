@@ -5,8 +5,8 @@ if(NOT SDRE_LAPACKE_FOUND)
   return()
 endif()
 add_executable(sdre-bench ${CMAKE_CURRENT_SOURCE_DIR}/sdre_bench.cpp)
-target_link_libraries(sdre-bench PRIVATE sdre_core sdre_tools_csv sdre_lapack_reference)
-target_compile_options(sdre-bench PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+target_link_libraries(sdre-bench PRIVATE sdre_core sdre_reference sdre_lapack_reference)
+target_compile_options(sdre-bench PRIVATE ${SDRE_HOST_CXX_FLAGS})
 target_compile_definitions(sdre-bench PRIVATE
   SDRE_BENCH_DEFAULT_REFERENCE_DIR="${SDRE_REFERENCE_DIR}")
 # Smoke test: it runs and reads the data; a tiny repeat count, no timing assertion.

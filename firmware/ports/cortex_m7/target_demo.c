@@ -4,6 +4,7 @@
  *        (see target_demo.h). No heap, no printf: text is assembled in fixed buffers.
  */
 #include "target_demo.h"
+#include "sdre_reference.h" /* the metric e, shared with the host tests */
 
 #include <math.h>
 #include <stdint.h>
@@ -127,24 +128,6 @@ static void line_emit(line_buffer *b, sdre_demo_emit emit, void *ctx)
 
 /* ---- gain at the reference states ------------------------------------------------------------ */
 
-/* Scales of the control-action metric e (reference README): m/s, m, Pa, V/s, V. */
-static const double envelope_scale[SDRE_MODEL_N] = {2.2, 0.2, 6e6, 5000.0, 10.0};
-
-static double control_action_error(const double K[SDRE_MODEL_N], const double K_ref[SDRE_MODEL_N])
-{
-    double worst = 0.0;
-    double total = 0.0;
-    size_t j;
-    for (j = 0u; j < SDRE_MODEL_N; ++j) {
-        double d = fabs(K[j] - K_ref[j]) * envelope_scale[j];
-        if (!(d <= worst)) {
-            worst = d; /* also takes a NaN */
-        }
-        total += fabs(K_ref[j]) * envelope_scale[j];
-    }
-    return worst / total;
-}
-
 /* Workspaces live in static storage: the 5x5 Hamiltonian scratch is too large for a frame the
  * footprint budget wants to see. */
 static sdre_gain_ws demo_gain_ws;
@@ -186,7 +169,7 @@ unsigned sdre_demo_gain_rows(sdre_demo_emit emit, void *ctx)
             ++failures;
             line_put(&line, ",status_mismatch");
         } else if (status == SDRE_OK) {
-            double e = control_action_error(K, row->K);
+            double e = sdre_reference_error(K, row->K);
             ++compared;
             line_put(&line, ",e=");
             line_put_decimal(&line, e);
@@ -216,7 +199,7 @@ unsigned sdre_demo_gain_rows(sdre_demo_emit emit, void *ctx)
 
 /* ---- closed loop on a built-in plant --------------------------------------------------------- */
 
-/* The actuator of DESIGN.md section 1 with the controller's own parameters: semi-implicit Euler,
+/* The actuator of docs/design.md §1 with the controller's own parameters: semi-implicit Euler,
  * PLANT_SUBSTEPS per tick, Karnopp stick-slip friction. */
 #define PLANT_SUBSTEPS 10u
 /* Below this speed (m/s) the table sticks while the net force stays below break-away. */

@@ -3,7 +3,7 @@
 # -DDS1103_RTLIB_DIR=<dirs>  build against dSPACE's RTLib1103 (the directories holding brtenv.h
 #                            and the headers it includes; a ;-list is fine). Needs a compiler
 #                            that takes dSPACE's headers (Microtec's, through a toolchain file).
-# otherwise, on host builds  build against the RTLib1103 test double in tests/ds1103/rtlib_double.
+# otherwise, on host builds  build against the RTLib1103 test double in rtlib_double/ here.
 set(DS1103_RTLIB_DIR "" CACHE STRING
     "Include directories of dSPACE RTLib1103 (brtenv.h); empty: the test double")
 set(DS1103_RTLIB_LIBS "" CACHE STRING
@@ -26,10 +26,8 @@ if(DS1103_RTLIB_DIR)
   set(_ds1103_rtlib_defs _DS1103)
   set(_ds1103_flags "")  # dSPACE's headers are not written for our warning set
 elseif(SDRE_HOST_BUILD)
-  set(_ds1103_double_dir ${PROJECT_SOURCE_DIR}/tests/ds1103/rtlib_double)
-  if(NOT TARGET sdre_rtlib1103_double)
-    add_subdirectory(${_ds1103_double_dir} ${CMAKE_BINARY_DIR}/tests/ds1103/rtlib_double)
-  endif()
+  set(_ds1103_double_dir ${CMAKE_CURRENT_SOURCE_DIR}/rtlib_double)
+  add_subdirectory(rtlib_double)
   set(_ds1103_rtlib_includes ${_ds1103_double_dir})
   set(_ds1103_rtlib_defs "")
 else()
