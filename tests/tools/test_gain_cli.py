@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Command-line tests of sdre-gain.
 
-Usage: test_gain_cli.py SDRE_GAIN REFERENCE_DIR CASE
+Usage: test_gain_cli.py SDRE_GAIN SDRE_CHECK_GAINS REFERENCE_DIR CASE
 
 Expectations come from the reference data (60-digit gains) and from the model's definition
 (dead band, supply pressure), never from an earlier run of the tool.
@@ -11,9 +11,6 @@ import os
 import subprocess
 import sys
 import tempfile
-
-S = (2.2, 0.2, 6e6, 5000.0, 10.0)  # envelope scaling of the error metric (reference README)
-
 
 def run(args, expect_rc):
     p = subprocess.run([BIN] + args, capture_output=True, text=True)
@@ -36,11 +33,6 @@ def reference_rows():
     return lines[0], [l.split(',') for l in lines[1:] if l.strip()]
 
 
-def envelope_error(k, ks):
-    den = sum(abs(ks[j]) * S[j] for j in range(5))
-    return max(abs(k[j] - ks[j]) * S[j] for j in range(5)) / den
-
-
 def write_temp(text):
     f = tempfile.NamedTemporaryFile('w', suffix='.csv', delete=False)
     f.write(text)
@@ -49,13 +41,20 @@ def write_temp(text):
 
 
 def check_ok_row(out_fields, ref_fields, bound=1e-11):
+    """The output row against its reference row, through the project's checker (metric e)."""
     if out_fields[0] != 'ok':
         fail(f'expected ok for {ref_fields[:7]}, got {out_fields}')
-    k = [float(v) for v in out_fields[1:6]]
-    ks = [float(v) for v in ref_fields[8:13]]
-    e = envelope_error(k, ks)
-    if not e <= bound:
-        fail(f'e = {e:.3e} > {bound} for {ref_fields[:7]}')
+    header, _ = reference_rows()
+    ref = write_temp(header + '\n' + ','.join(ref_fields) + '\n')
+    out = write_temp(','.join(out_fields) + '\n')
+    try:
+        p = subprocess.run([CHECK, 'reference', ref, out, repr(bound)], capture_output=True,
+                           text=True)
+    finally:
+        os.unlink(ref)
+        os.unlink(out)
+    if p.returncode != 0:
+        fail(f'{ref_fields[:7]}: outside e <= {bound}\n{p.stdout}{p.stderr}')
 
 
 def case_garbage_lines():
@@ -237,9 +236,10 @@ def case_generic_file():
 CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith('case_')}
 
 if __name__ == '__main__':
-    if len(sys.argv) != 4 or sys.argv[3] not in CASES:
-        print(f'usage: {sys.argv[0]} SDRE_GAIN REFERENCE_DIR ({"|".join(CASES)})')
+    if len(sys.argv) != 5 or sys.argv[4] not in CASES:
+        print(f'usage: {sys.argv[0]} SDRE_GAIN SDRE_CHECK_GAINS REFERENCE_DIR '
+              f'({"|".join(CASES)})')
         sys.exit(2)
-    BIN, REF = sys.argv[1], sys.argv[2]
-    CASES[sys.argv[3]]()
+    BIN, CHECK, REF = sys.argv[1], sys.argv[2], sys.argv[3]
+    CASES[sys.argv[4]]()
     print('PASS')
