@@ -1,4 +1,4 @@
-/* Structured SDRE gain of the hydraulic model (DESIGN.md section 2).
+/* Structured SDRE gain of the hydraulic model (docs/design.md section 4).
  *
  * With Q = q e2 e2^T and one input, det(sI - H) = a(s)a(-s) + (q/r) b(s)b(-s), even in s; in
  * w = s^2 it is the quintic p(w) below. Its roots give the closed-loop poles s_i = -sqrt(w_i), and

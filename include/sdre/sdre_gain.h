@@ -85,8 +85,9 @@ sdre_status sdre_hamiltonian_eigenvalues(size_t n, const double *A, const double
  *         (Re < -SDRE_STABLE_MARGIN |lambda|) or (A, B) is not controllable to
  *         SDRE_CONTROLLABILITY_TOL (an unreachable unstable mode leaves n stable eigenvalues in H,
  *         its mirror among them, but no stabilizing gain; an unreachable stable mode leaves K
- *         undetermined by the poles, so the eigenvalue route reports it the same way); SDRE_NO_CONVERGENCE when QR hit its cap or the gain is not
- *         finite; SDRE_INVALID_INPUT as for sdre_hamiltonian_eigenvalues().
+ *         undetermined by the poles, so the eigenvalue route reports it the same way);
+ *         SDRE_NO_CONVERGENCE when QR hit its cap or the gain is not finite;
+ *         SDRE_INVALID_INPUT as for sdre_hamiltonian_eigenvalues().
  *         @p K is untouched on every status but SDRE_OK.
  */
 sdre_status sdre_gain_generic(size_t n, const double *A, const double *B, const double *Q,
@@ -95,7 +96,7 @@ sdre_status sdre_gain_generic(size_t n, const double *A, const double *B, const 
 /**
  * @brief Coefficients, lowest first, of the quintic p(w) whose roots w_i give the eigenvalues
  *        +/- sqrt(w_i) of H for the hydraulic SDC with Q = diag(0, q, 0, 0, 0), R = r
- *        (DESIGN.md section 2). Normalised to a leading coefficient of 1.
+ *        (docs/design.md section 4). Normalised to a leading coefficient of 1.
  */
 void sdre_structured_quintic(const sdre_sdc *sdc, double q_over_r, double c[SDRE_MODEL_N + 1]);
 
@@ -104,8 +105,8 @@ void sdre_structured_quintic(const sdre_sdc *sdc, double q_over_r, double c[SDRE
  * @param ws warm-start memory (required).
  * @param[out] K 5 entries [K_ydot (V s/m), K_y (V/m), K_PL (V/Pa), K_vedot (s), K_ve (-)].
  * @return SDRE_OK with @p K written and ws->poles the closed-loop poles;
- *         SDRE_NOT_STABILIZABLE when a35 == 0 (dead band, |P_L| >= P_s) or a root lies on the
- *         imaginary axis; SDRE_NO_CONVERGENCE when Aberth hit its cap from both warm and cold
+ *         SDRE_NOT_STABILIZABLE when a35 == 0 (dead band, |P_L| >= P_s), q == 0 (nothing to
+ *         regulate: no stabilizing optimum), or a root lies on the imaginary axis; SDRE_NO_CONVERGENCE when Aberth hit its cap from both warm and cold
  *         starts or a post-check failed (K_y != sqrt(q/r) to 1e-6, non-finite K);
  *         SDRE_INVALID_INPUT for NULL, non-finite entries, q < 0, r <= 0, q or r non-finite,
  *         or q/r not representable (overflow).

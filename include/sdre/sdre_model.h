@@ -21,7 +21,7 @@ extern "C" {
 /** State indices. */
 enum { SDRE_X_YDOT = 0, SDRE_X_Y = 1, SDRE_X_PL = 2, SDRE_X_VEDOT = 3, SDRE_X_VE = 4 };
 
-/** Physical parameters of the actuator (DESIGN.md section 1). Short names in brackets are the
+/** Physical parameters of the actuator (docs/design.md section 1). Short names in brackets are the
  *  names used by the tools (`--model-param NAME=VALUE`). */
 typedef struct sdre_model_params {
     double mass_kg;                  /**< [m] moving mass (kg) */
@@ -56,7 +56,7 @@ typedef struct sdre_sdc {
     double b4;  /**< w^2 k_e (1/s^2) */
 } sdre_sdc;
 
-/** @brief Fill @p p with the paper's identified parameters (DESIGN.md section 1). */
+/** @brief Fill @p p with the paper's identified parameters (docs/design.md section 1). */
 void sdre_model_params_default(sdre_model_params *p);
 
 /**

@@ -141,7 +141,7 @@ static void test_hydraulic_generic(void **state)
     assert_true(st.max < GENERIC_MAX_E);
 }
 
-/* The integrator entry K_y is sqrt(q/r) exactly (DESIGN.md section 2): a closed-form check
+/* The integrator entry K_y is sqrt(q/r) exactly (docs/design.md section 4): a closed-form check
  * that needs no reference solver, at the bound of each route. */
 static void test_hydraulic_position_gain_closed_form(void **state)
 {

@@ -1,5 +1,5 @@
-/* SDRE gain: closed forms, the DESIGN.md check example, structured vs generic, and every status
- * path with the caller's gain buffer left untouched. The 60-digit comparison is in tests/golden. */
+/* SDRE gain: closed forms, the docs/design.md section 3 example, structured vs generic, and every
+ * status path with the caller's gain buffer left untouched. The 60-digit comparison is in tests/golden. */
 #include "test_util.h"
 #include "sdre.h"
 
@@ -44,7 +44,7 @@ static void test_double_integrator_closed_form(void **state)
 
 static void test_design_example(void **state)
 {
-    /* DESIGN.md: x = (0.1, 0.01, 1e6, 0, 2.0), q = 1e6, r = 1:
+    /* docs/design.md section 3: x = (0.1, 0.01, 1e6, 0, 2.0), q = 1e6, r = 1:
      * K = [-0.24375, 1000, 1.9307e-7, 4.4131e-3, 1.0516] (digits as printed there), poles
      * -27.15 +/- 335.9j, -105.5 +/- 112.4j, -51.5. */
     static sdre_gain_ws ws;

@@ -199,8 +199,8 @@ unsigned sdre_demo_gain_rows(sdre_demo_emit emit, void *ctx)
 
 /* ---- closed loop on a built-in plant --------------------------------------------------------- */
 
-/* The actuator of docs/design.md §1 with the controller's own parameters: semi-implicit Euler,
- * PLANT_SUBSTEPS per tick, Karnopp stick-slip friction. */
+/* The actuator of docs/design.md section 1 with the controller's own parameters:
+ * semi-implicit Euler, PLANT_SUBSTEPS per tick, Karnopp stick-slip friction. */
 #define PLANT_SUBSTEPS 10u
 /* Below this speed (m/s) the table sticks while the net force stays below break-away. */
 #define PLANT_STICK_SPEED 1e-5
