@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "sdre.h"
-#include "sdre_csv.h"
+#include "sdre_reference.h"
 #include "sdre_lapack_reference.hpp"
 
 #ifndef SDRE_BENCH_DEFAULT_REFERENCE_DIR
-#define SDRE_BENCH_DEFAULT_REFERENCE_DIR "../shared/reference"
+#error "SDRE_BENCH_DEFAULT_REFERENCE_DIR: the reference data of the build tree (tests/data)"
 #endif
 
 namespace {
@@ -46,59 +46,28 @@ struct Row {
     bool warm_ok;
 };
 
-const double kEnvelope[SDRE_MODEL_N] = {2.2, 0.2, 6e6, 5000.0, 10.0};
-
-double envelope_error(const double *K, const double *K_ref)
-{
-    double num = 0.0, den = 0.0;
-    for (int i = 0; i < SDRE_MODEL_N; ++i) {
-        num = std::max(num, std::fabs(K[i] - K_ref[i]) * kEnvelope[i]);
-        den += std::fabs(K_ref[i]) * kEnvelope[i];
-    }
-    const double e = num / den;
-    return std::isnan(e) ? INFINITY : e;
-}
-
+// The ok rows of the reference table (sdre_reference.h reads and checks the format).
 bool load_rows(const std::string &path, std::vector<Row> &rows)
 {
-    FILE *f = std::fopen(path.c_str(), "r");
-    if (f == nullptr) {
+    std::vector<sdre_reference_row> table(8192);
+    size_t count = 0;
+    char message[256];
+    if (sdre_reference_read_hydraulic(path.c_str(), table.data(), table.size(), &count, message,
+                                      sizeof message) != SDRE_REFERENCE_READ_OK) {
+        std::fprintf(stderr, "sdre-bench: %s\n", message);
         return false;
     }
-    static char line[SDRE_CSV_LINE_MAX];
-    char *fields[SDRE_CSV_MAX_FIELDS];
-    bool header = false;
-    for (;;) {
-        const sdre_csv_line_kind kind = sdre_csv_read_line(f, line, sizeof line);
-        if (kind == SDRE_CSV_LINE_EOF) {
-            break;
-        }
-        if (kind != SDRE_CSV_LINE_OK || sdre_csv_is_skippable(line)) {
-            continue;
-        }
-        if (!header) {
-            header = true;
-            continue;
-        }
-        const size_t n = sdre_csv_split(line, fields, SDRE_CSV_MAX_FIELDS);
-        sdre_csv_hydraulic_row in;
-        if (n < 13 || !sdre_csv_parse_hydraulic(fields, n, &in) ||
-            std::strcmp(fields[7], "ok") != 0) {
+    for (size_t i = 0; i < count; ++i) {
+        if (!table[i].ok) {
             continue;  // timing uses the rows where a gain exists
         }
         Row row{};
-        std::memcpy(row.x, in.x, sizeof row.x);
-        row.q = in.q;
-        row.r = in.r;
-        bool parsed = true;
-        for (int i = 0; i < SDRE_MODEL_N; ++i) {
-            parsed = parsed && sdre_csv_parse_double(fields[8 + i], &row.K_ref[i]);
-        }
-        if (parsed) {
-            rows.push_back(row);
-        }
+        std::memcpy(row.x, table[i].in.x, sizeof row.x);
+        row.q = table[i].in.q;
+        row.r = table[i].in.r;
+        std::memcpy(row.K_ref, table[i].K, sizeof row.K_ref);
+        rows.push_back(row);
     }
-    std::fclose(f);
     return true;
 }
 
@@ -202,11 +171,16 @@ int main(int argc, char **argv)
     std::string dir = SDRE_BENCH_DEFAULT_REFERENCE_DIR;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
+        if (a == "--version") {
+            std::printf("sdre-bench %s\n", SDRE_VERSION_STRING);
+            return 0;
+        }
         if (a == "--help" || a == "-h") {
             std::printf("Usage: sdre-bench [--repeat N] [REFERENCE_DIR]\n"
                         "Times the SDRE gain of the core against LAPACK on the ok rows of\n"
                         "REFERENCE_DIR/hydraulic_gains.csv (default %s).\n",
                         SDRE_BENCH_DEFAULT_REFERENCE_DIR);
+            std::puts("--version prints 'sdre-bench VERSION' and exits.");
             return 0;
         }
         if (a == "--repeat") {
@@ -262,14 +236,17 @@ int main(int argc, char **argv)
         for (Row &row : rows) {
             double K[SDRE_MODEL_N];
             if (m.gain(row, K)) {
-                errors.push_back(envelope_error(K, row.K_ref));
+                errors.push_back(sdre_reference_error(K, row.K_ref));
             } else {
                 ++m.failures;
             }
         }
         m.mean_sweeps = static_cast<double>(g_sweeps) / static_cast<double>(rows.size());
-        m.e_median = median(errors);
-        m.e_max = errors.empty() ? NAN : *std::max_element(errors.begin(), errors.end());
+        sdre_reference_stats st;
+        std::vector<double> sorted(errors.size());
+        sdre_reference_stats_of(errors.data(), errors.size(), sorted.data(), &st);
+        m.e_median = st.median;  // NaN counts as the worst, so a NaN gain shows as e max NaN
+        m.e_max = st.max;
     }
 
     volatile double sink = 0.0;

@@ -26,6 +26,7 @@ typedef struct options {
     bool method_given;
     unsigned long repeat;
     sdre_model_params params;
+    bool version; /* --version */
 } options;
 
 static void print_usage(FILE *out)
@@ -50,6 +51,7 @@ static void print_usage(FILE *out)
           "                        initialised workspace (cold start, no warm roots)\n"
           "  --model-param NAME=VALUE\n"
           "                        override a model parameter (repeatable), see below\n"
+          "  --version             print 'sdre-gain VERSION' and exit\n"
           "  --help                this text\n"
           "\n"
           "Numbers are printed with 17 significant digits. Exit status: 0 when the file was read,\n"
@@ -112,6 +114,7 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
     opt->method_given = false;
     opt->repeat = 1ul;
     sdre_model_params_default(&opt->params);
+    opt->version = false;
     *help = false;
 
     for (i = 1; i < argc; ++i) {
@@ -119,6 +122,10 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             *help = true;
+            return 0;
+        }
+        if (strcmp(arg, "--version") == 0) {
+            opt->version = true;
             return 0;
         }
         if (strcmp(arg, "--input") != 0 && strcmp(arg, "--generic") != 0 &&
@@ -291,6 +298,10 @@ int main(int argc, char **argv)
     }
     if (help) {
         print_usage(stdout);
+        return 0;
+    }
+    if (opt.version) {
+        printf("sdre-gain %s\n", SDRE_VERSION_STRING);
         return 0;
     }
     path = (opt.input_path != NULL) ? opt.input_path : opt.generic_path;

@@ -1,0 +1,18 @@
+# Every file of FILES appears verbatim in DOC as one fenced block (```c for .c, ```cmake else).
+# -DDOC= -DFILES=a;b
+cmake_minimum_required(VERSION 3.20)
+file(READ ${DOC} doc)
+foreach(path IN LISTS FILES)
+  file(READ ${path} content)
+  get_filename_component(name ${path} NAME)
+  if(name MATCHES "\\.c$")
+    set(fence "```c")
+  else()
+    set(fence "```cmake")
+  endif()
+  string(FIND "${doc}" "${fence}\n${content}```\n" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${DOC} does not show ${path} verbatim in a ${fence} block")
+  endif()
+endforeach()
+message("${DOC} shows ${FILES}")
