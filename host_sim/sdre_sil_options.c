@@ -1,0 +1,565 @@
+/* The option table of sdre-sil, its setters, the command-line loop and the usage text. */
+#include "sdre_sil_options.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sdre.h"
+#include "sdre_cli.h"
+
+static bool parse_double(const char *s, double *out)
+{
+    char *end = NULL;
+    double v;
+    if (s == NULL || *s == '\0') {
+        return false;
+    }
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !isfinite(v)) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+static bool parse_u64(const char *s, unsigned long long *out)
+{
+    char *end = NULL;
+    unsigned long long v;
+    if (s == NULL || *s == '\0' || *s == '-') {
+        return false;
+    }
+    errno = 0;
+    v = strtoull(s, &end, 0);
+    if (errno != 0 || end == s || *end != '\0') {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+static bool copy_path(char *dst, const char *src)
+{
+    const size_t len = strlen(src);
+    if (len >= SDRE_SIL_PATH_MAX) {
+        return false;
+    }
+    memcpy(dst, src, len + 1u);
+    return true;
+}
+
+/* Setters: each checks one option's value and writes it into the options. */
+
+#define REFUSE(...)                                      \
+    do {                                                 \
+        snprintf(message, message_len, __VA_ARGS__);     \
+        return SDRE_SIL_OPTION_BAD_VALUE;                \
+    } while (0)
+
+static sdre_sil_option_status set_scenario(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    (void)o;
+    if (strcmp(v, "paper-sine") != 0) {
+        REFUSE("unknown scenario '%s' (known: paper-sine)", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_amplitude(sdre_sil_options *o, const char *v, char *message,
+                                            size_t message_len)
+{
+    double a;
+    if (!parse_double(v, &a) || a < 0.0) {
+        REFUSE("bad amplitude '%s'", v);
+    }
+    o->sil.reference.sine.amplitude_m = a;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_frequency(sdre_sil_options *o, const char *v, char *message,
+                                            size_t message_len)
+{
+    double f;
+    if (!parse_double(v, &f) || !(f > 0.0)) {
+        REFUSE("bad frequency '%s'", v);
+    }
+    o->sil.reference.sine.frequency_hz = f;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_duration(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    double d;
+    if (!parse_double(v, &d) || !(d > 0.0) || d > 1e5) {
+        REFUSE("bad duration '%s'", v);
+    }
+    o->duration_s = d;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_trajectory(sdre_sil_options *o, const char *v, char *message,
+                                             size_t message_len)
+{
+    if (!copy_path(o->trajectory_path, v)) {
+        REFUSE("trajectory path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_controller(sdre_sil_options *o, const char *v, char *message,
+                                             size_t message_len)
+{
+    (void)o;
+    if (strcmp(v, "paper") != 0) {
+        REFUSE("unknown controller '%s' (known: paper)", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_q(sdre_sil_options *o, const char *v, char *message,
+                                    size_t message_len)
+{
+    double q;
+    if (!parse_double(v, &q) || q < 0.0) {
+        REFUSE("bad q '%s'", v);
+    }
+    o->sil.controller.q = q;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_r(sdre_sil_options *o, const char *v, char *message,
+                                    size_t message_len)
+{
+    double r;
+    if (!parse_double(v, &r) || !(r > 0.0)) {
+        REFUSE("bad r '%s'", v);
+    }
+    o->sil.controller.r = r;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_position_filter(sdre_sil_options *o, const char *v,
+                                                  char *message, size_t message_len)
+{
+    /* the filter is discretised for the tick: below its Nyquist limit (500 Hz at 1 ms) */
+    const double nyquist_hz = 0.5 / o->sil.controller.tick_s;
+    double hz;
+    if (!parse_double(v, &hz) || !(hz > 0.0) || !(hz < nyquist_hz)) {
+        REFUSE("bad position filter bandwidth '%s' (0 < HZ < %g)", v, nyquist_hz);
+    }
+    o->sil.controller.position_filter_hz = hz;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_deadband(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    double c;
+    if (!parse_double(v, &c) || c < 0.0 || c > 1.0) {
+        REFUSE("bad dead-band compensation '%s' (0..1)", v);
+    }
+    o->sil.controller.deadband_compensation = c;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_param(sdre_model_params *p, const char *what, const char *v,
+                                        char *message, size_t message_len)
+{
+    const sdre_cli_param_result r = sdre_cli_set_model_param(p, v);
+    if (r == SDRE_CLI_PARAM_SET) {
+        return SDRE_SIL_OPTION_SET;
+    }
+    snprintf(message, message_len, "bad %s parameter '%s'", what, v);
+    return r == SDRE_CLI_PARAM_UNKNOWN_NAME ? SDRE_SIL_OPTION_UNKNOWN_PARAMETER
+                                            : SDRE_SIL_OPTION_BAD_VALUE;
+}
+
+static sdre_sil_option_status set_plant_param(sdre_sil_options *o, const char *v, char *message,
+                                              size_t message_len)
+{
+    return set_param(&o->sil.rig.plant.model, "plant", v, message, message_len);
+}
+
+static sdre_sil_option_status set_model_param(sdre_sil_options *o, const char *v, char *message,
+                                              size_t message_len)
+{
+    return set_param(&o->sil.controller.model, "model", v, message, message_len);
+}
+
+static sdre_sil_option_status set_plant_flow(sdre_sil_options *o, const char *v, char *message,
+                                             size_t message_len)
+{
+    if (strcmp(v, "orifice") == 0) {
+        o->sil.rig.plant.flow_law = SDRE_SIM_FLOW_ORIFICE;
+    } else if (strcmp(v, "symmetric") == 0) {
+        o->sil.rig.plant.flow_law = SDRE_SIM_FLOW_SYMMETRIC;
+    } else {
+        REFUSE("bad plant flow '%s' (orifice|symmetric)", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_substeps(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    unsigned long long n;
+    if (!parse_u64(v, &n) || n == 0u || n > 10000u) {
+        REFUSE("bad substeps '%s' (1..10000)", v);
+    }
+    o->sil.rig.substeps = (unsigned)n;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_noise(sdre_sil_options *o, const char *v, char *message,
+                                        size_t message_len)
+{
+    if (strcmp(v, "on") == 0) {
+        o->sil.rig.noise = true;
+    } else if (strcmp(v, "off") == 0) {
+        o->sil.rig.noise = false;
+    } else {
+        REFUSE("--noise takes on or off");
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_seed(sdre_sil_options *o, const char *v, char *message,
+                                       size_t message_len)
+{
+    unsigned long long seed;
+    if (!parse_u64(v, &seed)) {
+        REFUSE("bad seed '%s'", v);
+    }
+    o->sil.rig.seed = (uint64_t)seed;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_log(sdre_sil_options *o, const char *v, char *message,
+                                      size_t message_len)
+{
+    if (!copy_path(o->log_path, v)) {
+        REFUSE("log path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_metrics(sdre_sil_options *o, const char *v, char *message,
+                                          size_t message_len)
+{
+    if (!copy_path(o->metrics_path, v)) {
+        REFUSE("metrics path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+/* CH:KIND:START[:END[:VALUE]] into the rig's fault schedule. */
+static bool parse_fault(sdre_sim_rig_config *rig, const char *arg)
+{
+    static const char *const channels[] = {"position", "pressure_a", "pressure_b", "spool",
+                                           "read", "write"};
+    static const char *const kinds[] = {"none", "stuck", "nan", "fixed", "offset", "dropout"};
+    char buf[256];
+    char *field[5] = {NULL, NULL, NULL, NULL, NULL};
+    size_t nfield = 0, i;
+    char *p;
+    sdre_sim_fault f;
+    sdre_sim_fault *slot = NULL;
+    if (strlen(arg) >= sizeof(buf)) {
+        return false;
+    }
+    strcpy(buf, arg);
+    p = buf;
+    while (nfield < 5u) {
+        char *colon = strchr(p, ':');
+        field[nfield++] = p;
+        if (colon == NULL) {
+            break;
+        }
+        *colon = '\0';
+        p = colon + 1;
+    }
+    if (nfield < 3u || strchr(p, ':') != NULL) {
+        return false;
+    }
+    for (i = 0; i < 6u; ++i) {
+        if (strcmp(field[0], channels[i]) == 0) {
+            slot = i < 4u ? &rig->fault[i] : (i == 4u ? &rig->read_fault : &rig->write_fault);
+        }
+    }
+    if (slot == NULL) {
+        return false;
+    }
+    f.kind = SDRE_SIM_FAULT_NONE;
+    for (i = 1; i < 6u; ++i) {
+        if (strcmp(field[1], kinds[i]) == 0) {
+            f.kind = (sdre_sim_fault_kind)i;
+        }
+    }
+    f.end_s = (double)INFINITY;
+    f.value_V = 0.0;
+    if (f.kind == SDRE_SIM_FAULT_NONE || !parse_double(field[2], &f.start_s) ||
+        (nfield > 3u && !parse_double(field[3], &f.end_s)) ||
+        (nfield > 4u && !parse_double(field[4], &f.value_V))) {
+        return false;
+    }
+    *slot = f;
+    return true;
+}
+
+static sdre_sil_option_status set_fault(sdre_sil_options *o, const char *v, char *message,
+                                        size_t message_len)
+{
+    if (!parse_fault(&o->sil.rig, v)) {
+        REFUSE("bad fault '%s' (CH:KIND:START[:END[:VALUE]])", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_estop(sdre_sil_options *o, const char *v, char *message,
+                                        size_t message_len)
+{
+    char buf[128];
+    char *colon;
+    o->sil.rig.estop.kind = SDRE_SIM_FAULT_FIXED;
+    o->sil.rig.estop.end_s = (double)INFINITY;
+    if (strlen(v) >= sizeof(buf)) {
+        REFUSE("bad E-stop time '%s'", v);
+    }
+    strcpy(buf, v);
+    colon = strchr(buf, ':');
+    if (colon != NULL) {
+        *colon = '\0';
+    }
+    if (!parse_double(buf, &o->sil.rig.estop.start_s) ||
+        (colon != NULL && !parse_double(colon + 1, &o->sil.rig.estop.end_s))) {
+        REFUSE("bad E-stop time '%s' (START[:END])", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_quiet(sdre_sil_options *o, const char *v, char *message,
+                                        size_t message_len)
+{
+    (void)v;
+    (void)message;
+    (void)message_len;
+    o->quiet = true;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_help(sdre_sil_options *o, const char *v, char *message,
+                                       size_t message_len)
+{
+    (void)v;
+    (void)message;
+    (void)message_len;
+    o->help = true;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_version(sdre_sil_options *o, const char *v, char *message,
+                                          size_t message_len)
+{
+    (void)v;
+    (void)message;
+    (void)message_len;
+    o->version = true;
+    return SDRE_SIL_OPTION_SET;
+}
+
+#undef REFUSE
+
+/* The table, in the order of the usage text. */
+static const sdre_sil_option option_table[] = {
+    {"scenario", SDRE_SIL_ARG_TEXT, "paper-sine", false,
+     "sine reference (default: 0.04 m, 1 Hz)", set_scenario},
+    {"amplitude", SDRE_SIL_ARG_NUMBER, "M", false, "sine amplitude (m)", set_amplitude},
+    {"frequency", SDRE_SIL_ARG_NUMBER, "HZ", false, "sine frequency (Hz)", set_frequency},
+    {"duration", SDRE_SIL_ARG_NUMBER, "S", false,
+     "simulated time (s); default 5 (at least 5 periods),\nor the file's end", set_duration},
+    {"trajectory", SDRE_SIL_ARG_TEXT, "FILE", false,
+     "CSV 'time_s,position_m' with a header line, linearly\n"
+     "interpolated, velocity from the slope",
+     set_trajectory},
+    {"controller", SDRE_SIL_ARG_TEXT, "paper", false,
+     "the paper's SDRE controller (only choice)", set_controller},
+    {"q", SDRE_SIL_ARG_NUMBER, "Q", false, "position weight, >= 0 (default: the controller's)",
+     set_q},
+    {"r", SDRE_SIL_ARG_NUMBER, "R", false, "input weight, > 0 (default: the controller's)",
+     set_r},
+    {"position-filter-hz", SDRE_SIL_ARG_NUMBER, "HZ", false,
+     "bandwidth of the position state-variable filter (Hz),\n"
+     "0 < HZ < 500 (default: the controller's default)",
+     set_position_filter},
+    {"deadband-compensation", SDRE_SIL_ARG_NUMBER, "C", false,
+     "fraction 0..1 of the model's dead band added to the\n"
+     "command (default 0: the paper's law)",
+     set_deadband},
+    {"plant-param", SDRE_SIL_ARG_NAME_VALUE, "NAME=VALUE", true,
+     "plant parameter (repeatable)", set_plant_param},
+    {"model-param", SDRE_SIL_ARG_NAME_VALUE, "NAME=VALUE", true,
+     "controller model parameter (repeatable)", set_model_param},
+    {"plant-flow", SDRE_SIL_ARG_TEXT, "orifice|symmetric", false,
+     "load-flow law of the plant (default orifice)", set_plant_flow},
+    {"substeps", SDRE_SIL_ARG_COUNT, "N", false, "RK4 sub-steps per 1 ms tick (default 10)",
+     set_substeps},
+    {"noise", SDRE_SIL_ARG_ON_OFF, "on|off", false, "sensor noise (default on)", set_noise},
+    {"seed", SDRE_SIL_ARG_COUNT, "N", false, "noise seed (default 1)", set_seed},
+    {"log", SDRE_SIL_ARG_TEXT, "FILE.csv", false,
+     "every tick: reference, measured, estimated and true\n"
+     "states, command, gain, statuses",
+     set_log},
+    {"metrics", SDRE_SIL_ARG_TEXT, "FILE.json", false,
+     "metrics over the window after the first period\n"
+     "(after the first second for a trajectory file)",
+     set_metrics},
+    {"fault", SDRE_SIL_ARG_TEXT, "CH:KIND:START[:END[:VALUE]]", true,
+     "inject a fault (repeatable); CH: position,\n"
+     "pressure_a, pressure_b, spool, read, write; KIND: stuck,\n"
+     "nan, fixed, offset (VALUE in V), dropout",
+     set_fault},
+    {"estop", SDRE_SIL_ARG_TEXT, "START[:END]", false,
+     "press the E-stop from START (s) until END", set_estop},
+    {"quiet", SDRE_SIL_ARG_FLAG, NULL, false, "no table on stdout", set_quiet},
+    {"version", SDRE_SIL_ARG_ACTION, NULL, false, "print the version and exit", set_version},
+    {"help", SDRE_SIL_ARG_ACTION, NULL, false, "this text", set_help},
+};
+
+#define OPTION_COUNT (sizeof(option_table) / sizeof(option_table[0]))
+
+void sdre_sil_options_default(sdre_sil_options *o)
+{
+    memset(o, 0, sizeof(*o));
+    sdre_sim_sil_config_paper(&o->sil);
+    o->sil.reference.sine.amplitude_m = 0.04;
+    o->sil.reference.sine.frequency_hz = 1.0;
+    o->sil.rig.noise = true;
+    o->sil.rig.seed = 1u;
+    o->sil.rig.substeps = 10u;
+    o->duration_s = (double)NAN;
+}
+
+size_t sdre_sil_option_count(void)
+{
+    return OPTION_COUNT;
+}
+
+const sdre_sil_option *sdre_sil_option_at(size_t index)
+{
+    return index < OPTION_COUNT ? &option_table[index] : NULL;
+}
+
+const sdre_sil_option *sdre_sil_option_find(const char *name)
+{
+    size_t i;
+    for (i = 0; i < OPTION_COUNT; ++i) {
+        if (strcmp(option_table[i].name, name) == 0) {
+            return &option_table[i];
+        }
+    }
+    return NULL;
+}
+
+static bool takes_value(const sdre_sil_option *opt)
+{
+    return opt->kind != SDRE_SIL_ARG_FLAG && opt->kind != SDRE_SIL_ARG_ACTION;
+}
+
+sdre_sil_option_status sdre_sil_options_set(sdre_sil_options *o, const char *name,
+                                            const char *value, char *message,
+                                            size_t message_len)
+{
+    const sdre_sil_option *opt = sdre_sil_option_find(name);
+    if (opt == NULL) {
+        snprintf(message, message_len, "unknown option '--%s'", name);
+        return SDRE_SIL_OPTION_UNKNOWN;
+    }
+    if (takes_value(opt) && value == NULL) {
+        snprintf(message, message_len, "--%s needs a value", name);
+        return SDRE_SIL_OPTION_NEEDS_VALUE;
+    }
+    if (!takes_value(opt) && value != NULL) {
+        snprintf(message, message_len, "--%s takes no value", name);
+        return SDRE_SIL_OPTION_TAKES_NO_VALUE;
+    }
+    return opt->set(o, value, message, message_len);
+}
+
+sdre_sil_option_status sdre_sil_options_parse_args(sdre_sil_options *o, int argc,
+                                                   char *const *argv, char *message,
+                                                   size_t message_len)
+{
+    int i;
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i];
+        const sdre_sil_option *opt;
+        const char *value = NULL;
+        sdre_sil_option_status status;
+        if (strcmp(arg, "-h") == 0) {
+            arg = "--help";
+        }
+        opt = strncmp(arg, "--", 2) == 0 ? sdre_sil_option_find(arg + 2) : NULL;
+        if (opt == NULL) {
+            snprintf(message, message_len, "unknown option '%s'", argv[i]);
+            return SDRE_SIL_OPTION_UNKNOWN;
+        }
+        if (takes_value(opt)) {
+            if (i + 1 >= argc) {
+                snprintf(message, message_len, "%s needs a value", arg);
+                return SDRE_SIL_OPTION_NEEDS_VALUE;
+            }
+            value = argv[++i];
+        }
+        status = opt->set(o, value, message, message_len);
+        if (status != SDRE_SIL_OPTION_SET || opt->kind == SDRE_SIL_ARG_ACTION) {
+            return status;
+        }
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+void sdre_sil_options_usage(FILE *f)
+{
+    /* "  --name METAVAR" padded to this column, then the help; continuation lines align. */
+    enum { HELP_COLUMN = 28 };
+    size_t i, k, col;
+    fputs("usage: sdre-sil [options]\n", f);
+    for (i = 0; i < OPTION_COUNT; ++i) {
+        const sdre_sil_option *opt = &option_table[i];
+        const char *line = opt->help;
+        int n = fprintf(f, "  --%s%s%s", opt->name, opt->metavar != NULL ? " " : "",
+                        opt->metavar != NULL ? opt->metavar : "");
+        if (n < 0) {
+            return;
+        }
+        /* pad to the help column; two spaces after an argument that runs past it */
+        fprintf(f, "%*s", n < HELP_COLUMN ? HELP_COLUMN - n : 2, "");
+        for (;;) {
+            const char *nl = strchr(line, '\n');
+            if (nl == NULL) {
+                fprintf(f, "%s\n", line);
+                break;
+            }
+            fprintf(f, "%.*s\n%*s", (int)(nl - line), line, HELP_COLUMN, "");
+            line = nl + 1;
+        }
+    }
+    /* the parameter names come from the core, wrapped at 80 columns */
+    fputs("  NAME of --plant-param and --model-param:", f);
+    col = strlen("  NAME of --plant-param and --model-param:");
+    for (k = 0; k < sdre_model_param_count(); ++k) {
+        const char *name = sdre_model_param_name(k);
+        if (col + 1u + strlen(name) > 80u) {
+            fputs("\n   ", f);
+            col = 3u;
+        }
+        fprintf(f, " %s", name);
+        col += 1u + strlen(name);
+    }
+    fputs("\nexit status: 0 completed, 1 file or set-up error, 2 usage error, 3 non-finite\n", f);
+}

@@ -1,0 +1,270 @@
+/* One sdre-sil run from its options. */
+#include "sdre_sil_run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sdre.h"
+#include "sdre_sil_output.h"
+
+/* Trajectory CSV: header line, then time_s,position_m rows. Returns false and a message on
+ * error; on success the caller frees *t_out and *y_out. */
+static bool load_trajectory(const char *path, double **t_out, double **y_out, size_t *n_out,
+                            double stroke_m, char *msg, size_t msg_len)
+{
+    FILE *f = fopen(path, "r");
+    char line[512];
+    size_t n = 0, cap = 0, lineno = 0;
+    double *t = NULL, *y = NULL;
+    if (f == NULL) {
+        snprintf(msg, msg_len, "cannot open %s: %s", path, strerror(errno));
+        return false;
+    }
+    while (fgets(line, sizeof(line), f) != NULL) {
+        char *p = line;
+        char *end = NULL;
+        double tv, yv;
+        ++lineno;
+        if (lineno == 1u) {
+            continue; /* header */
+        }
+        while (*p == ' ' || *p == '\t') ++p;
+        if (*p == '\0' || *p == '\n' || *p == '\r' || *p == '#') {
+            continue;
+        }
+        errno = 0;
+        tv = strtod(p, &end);
+        if (end == p || errno != 0) goto bad;
+        p = end;
+        while (*p == ' ' || *p == '\t') ++p;
+        if (*p != ',') goto bad;
+        ++p;
+        yv = strtod(p, &end);
+        if (end == p || errno != 0) goto bad;
+        p = end;
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
+        if (*p != '\0' && *p != ',') goto bad;
+        if (!isfinite(tv) || !isfinite(yv)) goto bad;
+        if (n > 0u && !(tv > t[n - 1u])) {
+            snprintf(msg, msg_len, "%s:%zu: time not increasing", path, lineno);
+            goto fail;
+        }
+        if (fabs(yv) > stroke_m) {
+            snprintf(msg, msg_len, "%s:%zu: position %g m outside the stroke +/-%g m", path,
+                     lineno, yv, stroke_m);
+            goto fail;
+        }
+        if (n == cap) {
+            size_t ncap = cap == 0u ? 1024u : 2u * cap;
+            double *nt = (double *)realloc(t, ncap * sizeof(double));
+            double *ny;
+            if (nt == NULL) goto oom;
+            t = nt;
+            ny = (double *)realloc(y, ncap * sizeof(double));
+            if (ny == NULL) goto oom;
+            y = ny;
+            cap = ncap;
+        }
+        t[n] = tv;
+        y[n] = yv;
+        ++n;
+    }
+    fclose(f);
+    if (n < 2u) {
+        snprintf(msg, msg_len, "%s: fewer than two samples", path);
+        free(t);
+        free(y);
+        return false;
+    }
+    *t_out = t;
+    *y_out = y;
+    *n_out = n;
+    return true;
+bad:
+    snprintf(msg, msg_len, "%s:%zu: expected 'time_s,position_m'", path, lineno);
+    goto fail;
+oom:
+    snprintf(msg, msg_len, "%s: out of memory", path);
+fail:
+    fclose(f);
+    free(t);
+    free(y);
+    return false;
+}
+
+/* The log first (its time is measured alone), then the caller's observer. */
+typedef struct tick_fanout {
+    sdre_sil_log *log;
+    const sdre_sil_hooks *hooks;
+} tick_fanout;
+
+static void fan_out(void *user, const sdre_sim_tick *tick)
+{
+    const tick_fanout *fo = (const tick_fanout *)user;
+    if (fo->log != NULL) {
+        sdre_sil_log_tick(fo->log, tick);
+    }
+    if (fo->hooks != NULL && fo->hooks->on_tick != NULL) {
+        fo->hooks->on_tick(fo->hooks->tick_user, tick);
+    }
+}
+
+/* Reference, duration and metrics window of the run; BAD_OPTIONS with a message otherwise. */
+static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
+                                            double **traj_t, double **traj_y, size_t *traj_n,
+                                            char *message, size_t message_len)
+{
+    if (o->trajectory_path[0] != '\0') {
+        if (!load_trajectory(o->trajectory_path, traj_t, traj_y, traj_n,
+                             cfg->rig.plant.stroke_limit_m, message, message_len)) {
+            return SDRE_SIL_RUN_BAD_OPTIONS;
+        }
+        cfg->reference.use_trajectory = true;
+        cfg->reference.trajectory.time_s = *traj_t;
+        cfg->reference.trajectory.position_m = *traj_y;
+        cfg->reference.trajectory.count = *traj_n;
+        cfg->duration_s = isfinite(o->duration_s) ? o->duration_s : (*traj_t)[*traj_n - 1u];
+        cfg->metrics_start_s = 1.0;
+        if (!(cfg->duration_s > 0.0)) {
+            snprintf(message, message_len, "trajectory ends at t <= 0; give --duration");
+            return SDRE_SIL_RUN_BAD_OPTIONS;
+        }
+        return SDRE_SIL_RUN_COMPLETED;
+    }
+    if (cfg->reference.sine.amplitude_m > cfg->rig.plant.stroke_limit_m) {
+        snprintf(message, message_len, "amplitude %g m beyond the stroke +/-%g m",
+                 cfg->reference.sine.amplitude_m, cfg->rig.plant.stroke_limit_m);
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    /* default: 5 s, and never fewer than 5 periods (metrics skip the first one) */
+    cfg->duration_s = isfinite(o->duration_s) ? o->duration_s
+                                              : fmax(5.0, 5.0 / cfg->reference.sine.frequency_hz);
+    cfg->metrics_start_s = 1.0 / cfg->reference.sine.frequency_hz;
+    if (!(cfg->duration_s > cfg->metrics_start_s + 0.01)) {
+        snprintf(message, message_len,
+                 "--duration %g s leaves no metrics window after the first period (%g s)",
+                 cfg->duration_s, cfg->metrics_start_s);
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
+static sdre_sil_run_status write_metrics(const char *path, const sdre_sil_result *result,
+                                         char *message, size_t message_len)
+{
+    sdre_sil_metric list[SDRE_SIL_METRIC_COUNT];
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        snprintf(message, message_len, "cannot write %s: %s", path, strerror(errno));
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    sdre_sil_metrics_list(result, list);
+    sdre_sil_metrics_write_json(f, list, SDRE_SIL_METRIC_COUNT);
+    if (fclose(f) != 0) {
+        snprintf(message, message_len, "write error on %s", path);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
+sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks *hooks,
+                                 sdre_sil_result *result, char *message, size_t message_len)
+{
+    sdre_sim_sil_config *cfg = &result->config;
+    sdre_sim_sil *work;
+    sdre_sil_log log = {NULL, false, 0.0};
+    tick_fanout fanout;
+    double *traj_t = NULL, *traj_y = NULL;
+    size_t traj_n = 0;
+    sdre_sil_run_status status;
+    double t0, wall;
+    const bool observed = o->log_path[0] != '\0' || (hooks != NULL && hooks->on_tick != NULL);
+
+    memset(result, 0, sizeof(*result));
+    *cfg = o->sil;
+    if (sdre_model_params_check(&cfg->rig.plant.model) != SDRE_OK) {
+        snprintf(message, message_len, "plant parameters not physical");
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    if (sdre_model_params_check(&cfg->controller.model) != SDRE_OK) {
+        snprintf(message, message_len, "model parameters not physical");
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    cfg->rig.tick_s = cfg->controller.tick_s;
+    status = set_up_reference(o, cfg, &traj_t, &traj_y, &traj_n, message, message_len);
+    if (status != SDRE_SIL_RUN_COMPLETED) {
+        free(traj_t);
+        free(traj_y);
+        return status;
+    }
+    result->trajectory_samples = traj_n;
+
+    work = (sdre_sim_sil *)malloc(sizeof(*work));
+    if (work == NULL) {
+        snprintf(message, message_len, "out of memory");
+        free(traj_t);
+        free(traj_y);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    if (o->log_path[0] != '\0') {
+        log.f = fopen(o->log_path, "w");
+        if (log.f == NULL) {
+            snprintf(message, message_len, "cannot write %s: %s", o->log_path, strerror(errno));
+            free(work);
+            free(traj_t);
+            free(traj_y);
+            return SDRE_SIL_RUN_SETUP_FAILED;
+        }
+        setvbuf(log.f, NULL, _IOFBF, 1u << 20);
+        sdre_sil_log_header(log.f);
+    }
+    fanout.log = log.f != NULL ? &log : NULL;
+    fanout.hooks = hooks;
+
+    t0 = sdre_sil_now_s();
+    result->outcome = sdre_sim_sil_run(cfg, work, observed ? fan_out : NULL, &fanout,
+                                       &result->metrics);
+    if (log.f != NULL && fclose(log.f) != 0) {
+        log.write_error = true;
+    }
+    wall = sdre_sil_now_s() - t0;
+    result->controller_init_status = work->init_status;
+    free(work);
+    free(traj_t);
+    free(traj_y);
+    cfg->reference.trajectory.time_s = NULL;
+    cfg->reference.trajectory.position_m = NULL;
+    result->metrics.wall_seconds = wall;
+    result->log_seconds = log.seconds;
+    result->speed_up = wall > 0.0 ? result->metrics.sim_seconds / wall : (double)INFINITY;
+    result->speed_up_without_log = wall - log.seconds > 0.0
+                                       ? result->metrics.sim_seconds / (wall - log.seconds)
+                                       : (double)INFINITY;
+
+    if (result->outcome == SDRE_SIM_SIL_BAD_CONFIG) {
+        snprintf(message, message_len, "configuration refused (controller init: %s)",
+                 sdre_status_name(result->controller_init_status));
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    if (o->metrics_path[0] != '\0') {
+        status = write_metrics(o->metrics_path, result, message, message_len);
+        if (status != SDRE_SIL_RUN_COMPLETED) {
+            return status;
+        }
+    }
+    if (!o->quiet && hooks != NULL && hooks->print != NULL) {
+        sdre_sil_table_print(o, result, hooks->print, hooks->print_user);
+    }
+    if (log.write_error) {
+        snprintf(message, message_len, "write error on %s", o->log_path);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    if (result->outcome == SDRE_SIM_SIL_NONFINITE) {
+        snprintf(message, message_len, "plant or controller went non-finite");
+        return SDRE_SIL_RUN_NONFINITE;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
