@@ -13,7 +13,8 @@ if(NOT SDRE_OCTAVE_CLI OR NOT SDRE_MKOCTFILE)
   return()
 endif()
 
-set(_env "SDRE_GAIN_TOOL=$<TARGET_FILE:sdre-gain>" "SDRE_SIL_TOOL=$<TARGET_FILE:sdre-sil>")
+set(_env "SDRE_GAIN_TOOL=$<TARGET_FILE:sdre-gain>" "SDRE_SIL_TOOL=$<TARGET_FILE:sdre-sil>"
+         "SDRE_CHECK_TOOL=$<TARGET_FILE:sdre-check-gains>")
 foreach(t gain_readme gain_batch gain_errors sil_metrics sil_errors)
   set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.m)
   if(NOT EXISTS ${_script})

@@ -108,7 +108,8 @@ def case_garbage_lines():
 
 def case_help():
     out = run(['--help'], 0)
-    for word in ('--input', '--generic', '--method', '--repeat', '--model-param', 'zeta'):
+    for word in ('--input', '--generic', '--method', '--repeat', '--warm-start', '--model-param',
+                 'zeta'):
         if word not in out:
             fail(f'--help does not mention {word}')
 
@@ -191,6 +192,25 @@ def case_repeat():
     thrice = run(['--input', ref, '--repeat', '3'], 0)
     if once != thrice:
         fail('--repeat 3 prints different gains than a single computation')
+
+
+def case_warm_start():
+    """--warm-start carries the workspace from row to row: statuses and the golden bound as cold
+    starts, some last bits different (else nothing was carried), and usage errors."""
+    ref = os.path.join(REF, 'hydraulic_gains.csv')
+    run(['--input', ref, '--warm-start', '--repeat', '2'], 2)
+    run(['--generic', os.path.join(REF, 'generic_gains.txt'), '--warm-start'], 2)
+    cold = run(['--input', ref], 0)
+    warm = run(['--input', ref, '--warm-start'], 0)
+    if warm == cold:
+        fail('--warm-start printed exactly the cold-start gains: no warm start happened')
+    out = write_temp(warm)
+    try:
+        p = subprocess.run([CHECK, 'reference', ref, out, '1e-11'], capture_output=True, text=True)
+    finally:
+        os.unlink(out)
+    if p.returncode != 0:
+        fail(f'--warm-start outside the golden bound or a status differs:\n{p.stdout}{p.stderr}')
 
 
 def case_generic_file():

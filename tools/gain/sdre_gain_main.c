@@ -25,6 +25,7 @@ typedef struct options {
     sdre_gain_method method;
     bool method_given;
     unsigned long repeat;
+    bool warm_start; /* --warm-start: one workspace carried from row to row */
     sdre_model_params params;
     bool version; /* --version */
 } options;
@@ -49,6 +50,10 @@ static void print_usage(FILE *out)
           "  --repeat N            compute every row N times (N >= 1) before printing, for timing\n"
           "                        from outside; every computation starts from a freshly\n"
           "                        initialised workspace (cold start, no warm roots)\n"
+          "  --warm-start          --input only: carry the workspace from row to row, so each\n"
+          "                        gain starts from the previous row's roots (as the controller\n"
+          "                        does tick to tick; for rows along a trajectory); not with\n"
+          "                        --repeat\n"
           "  --model-param NAME=VALUE\n"
           "                        override a model parameter (repeatable), see below\n"
           "  --version             print 'sdre-gain VERSION' and exit\n"
@@ -113,6 +118,7 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
     opt->method = SDRE_METHOD_STRUCTURED;
     opt->method_given = false;
     opt->repeat = 1ul;
+    opt->warm_start = false;
     sdre_model_params_default(&opt->params);
     opt->version = false;
     *help = false;
@@ -127,6 +133,10 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
         if (strcmp(arg, "--version") == 0) {
             opt->version = true;
             return 0;
+        }
+        if (strcmp(arg, "--warm-start") == 0) {
+            opt->warm_start = true;
+            continue;
         }
         if (strcmp(arg, "--input") != 0 && strcmp(arg, "--generic") != 0 &&
             strcmp(arg, "--method") != 0 && strcmp(arg, "--repeat") != 0 &&
@@ -173,6 +183,9 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
     if (opt->generic_path != NULL && opt->method_given && opt->method != SDRE_METHOD_GENERIC) {
         return usage_error("--generic cases always use the generic method", NULL);
     }
+    if (opt->warm_start && (opt->generic_path != NULL || opt->repeat != 1ul)) {
+        return usage_error("--warm-start goes with --input and without --repeat", NULL);
+    }
     if (sdre_model_params_check(&opt->params) != SDRE_OK) {
         return usage_error("--model-param: the parameter set is not physically meaningful",
                            NULL);
@@ -180,7 +193,8 @@ static int parse_options(int argc, char **argv, options *opt, bool *help)
     return 0;
 }
 
-/* One workspace, re-initialised before every computation: each gain is a cold start. */
+/* One workspace, re-initialised before every computation (each gain a cold start) unless
+ * --warm-start carries it from row to row. */
 static sdre_gain_ws g_hydraulic_ws;
 static sdre_generic_ws g_generic_ws;
 
@@ -189,6 +203,7 @@ static int run_hydraulic(const options *opt, FILE *in)
     static char line[SDRE_CSV_LINE_MAX];
     char *fields[SDRE_CSV_MAX_FIELDS];
     bool header_seen = false;
+    sdre_gain_ws_init(&g_hydraulic_ws);
     for (;;) {
         sdre_csv_line_kind kind = sdre_csv_read_line(in, line, sizeof line);
         sdre_csv_hydraulic_row row;
@@ -229,7 +244,9 @@ static int run_hydraulic(const options *opt, FILE *in)
             sdre_status status = SDRE_INVALID_INPUT;
             unsigned long k;
             for (k = 0ul; k < opt->repeat; ++k) {
-                sdre_gain_ws_init(&g_hydraulic_ws);
+                if (!opt->warm_start) {
+                    sdre_gain_ws_init(&g_hydraulic_ws);
+                }
                 status = sdre_gain_hydraulic(&opt->params, row.x, row.q, row.r, opt->method,
                                              &g_hydraulic_ws, K);
             }

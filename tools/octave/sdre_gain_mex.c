@@ -12,8 +12,10 @@
  * 'generic'. status: 1 x N cellstr of sdre_status_name(); a column without 'ok' has NaN in K.
  * Without the status output, such columns raise the warning sdre:notOk.
  *
- * Each column starts from a cold-started workspace, as every row of sdre-gain does: a column's
- * gain depends on that column alone, bit for bit the one sdre-gain prints.
+ * One workspace is warm-started along the columns, as the controller does from tick to tick:
+ * column j starts from the roots of column j - 1 (the first from a cold start), so a batch of
+ * states along a trajectory costs about half the sweeps. The result is bit for bit that of
+ * `sdre-gain --warm-start` on the same rows; a single column is a cold start.
  */
 #include <math.h>
 #include <stdio.h>
@@ -111,6 +113,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
         method = read_method(prhs[4]);
     }
 
+    sdre_gain_ws_init(&ws); /* once: the columns warm-start each other */
     x = (const double *)mxGetData(prhs[0]);
     plhs[0] = mxCreateDoubleMatrix((mwSize)rows, (mwSize)cols, mxREAL);
     K = (double *)mxGetData(plhs[0]);
@@ -125,7 +128,6 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
         for (i = 0; i < SDRE_MODEL_N; ++i) {
             xj[i] = x[j * SDRE_MODEL_N + i]; /* column-major: a 1 x 5 row is one column too */
         }
-        sdre_gain_ws_init(&ws);
         status = sdre_gain_hydraulic(&params, xj, q, r, method, &ws, kj);
         for (i = 0; i < SDRE_MODEL_N; ++i) {
             K[j * SDRE_MODEL_N + i] = status == SDRE_OK ? kj[i] : (double)NAN;
