@@ -182,12 +182,18 @@ static sdre_status generic_hydraulic(const sdre_sdc *sdc, double q, double r, sd
     /* Controllability is decided by the rule above; near the edge the pair is controllable
      * however small its subdiagonal, so no tolerance here. */
     st = sdre_gain_generic_tol(SDRE_MODEL_N, A, B, Q, r, 0.0, &ws->generic, Kg);
+    if (st == SDRE_NOT_STABILIZABLE) {
+        /* The rule above has decided that the pair is stabilizable; fewer than five clearly
+         * stable eigenvalues of the dense H means rounding hid the position mode (within about
+         * 1e-10 relative of a dead-band edge, docs/design.md section 5): not resolved. */
+        return SDRE_NO_CONVERGENCE;
+    }
     if (st != SDRE_OK) {
         return st;
     }
-    /* The dense route loses the near-uncontrollable position mode a few ulps from the
-     * dead-band edge (there H has an eigenvalue pair of 1e-8 next to entries of 1e10); the
-     * exact identity K_y = sqrt(q/r) catches a gain that is wrong, not merely inaccurate. */
+    /* Near a dead-band edge the dense route loses the near-uncontrollable position mode
+     * (there H has an eigenvalue pair of 1e-8 next to entries of 1e10); the exact identity
+     * K_y = sqrt(q/r) catches a gain that is wrong, not merely inaccurate. */
     if (!(fabs(Kg[SDRE_X_Y] - sqrt(q / r)) <= GENERIC_KY_CHECK_TOL * sqrt(q / r))) {
         return SDRE_NO_CONVERGENCE;
     }

@@ -39,6 +39,11 @@ typedef enum sdre_gain_method {
  *  controller-Hessenberg form is below this times ||[A B]||_F (rounding leaves 1e-16 on an exactly
  *  unreachable mode). */
 #define SDRE_CONTROLLABILITY_TOL 1e-13
+/** Relative distance |ve / v_edge - 1| from a dead-band edge (v_ep, v_en) inside which the
+ *  generic route of the hydraulic model may answer SDRE_NO_CONVERGENCE: there dense rounding
+ *  hides the position mode (measured from about 1e-10; a decade of margin). The structured route
+ *  resolves the same states down to about 1e-15. */
+#define SDRE_GENERIC_EDGE_RESOLUTION 1e-9
 /** Aberth-Ehrlich sweep cap of the structured route. */
 #define SDRE_STRUCTURED_MAX_SWEEPS 60u
 
@@ -137,9 +142,12 @@ sdre_status sdre_gain_sdc(const sdre_sdc *sdc, double q, double r, sdre_gain_met
  *        sdre_model_sdc() followed by the chosen route.
  * @return as sdre_gain_structured() / sdre_gain_generic(); SDRE_INVALID_INPUT also for a model
  *         that fails sdre_model_params_check(); SDRE_NOT_STABILIZABLE whenever a35 == 0 for both
- *         routes; for the generic route also SDRE_NO_CONVERGENCE when its
- *         K_y misses sqrt(q/r) by more than 10 % (dense rounding swamps the position mode within
- *         a few ulps of a dead-band edge). @p K is untouched on every status but SDRE_OK.
+ *         routes, and only then (the rule decides stabilizability); for the generic route
+ *         SDRE_NO_CONVERGENCE when the dense Hamiltonian shows fewer than five clearly stable
+ *         eigenvalues or its K_y misses sqrt(q/r) by more than 10 %: dense rounding hides the
+ *         position mode within about 1e-10 relative of a dead-band edge
+ *         (SDRE_GENERIC_EDGE_RESOLUTION), where the structured route still resolves it.
+ *         @p K is untouched on every status but SDRE_OK.
  */
 sdre_status sdre_gain_hydraulic(const sdre_model_params *p, const double x[SDRE_MODEL_N],
                                 double q, double r, sdre_gain_method method, sdre_gain_ws *ws,

@@ -61,6 +61,30 @@ bad[first] = 'ok,nan,' + ','.join(fields[2:6])
 run(['reference', REF, write('nan.csv', bad)], 1)                 # NaN fails even unbounded
 run(['outputs', good_path, write('nan.csv', bad), '1e300'], 1)
 
+# no_convergence is allowed with --edge-resolution only on an ok row near a dead-band edge.
+ref_rows = [l.split(',') for l in open(REF) if not l.startswith('#')][1:]
+params = dict(item.split('=') for item in
+              next(l for l in open(REF) if l.startswith('# Parameters:')).split(':')[1].split())
+vep, ven = float(params['vep']), float(params['ven'])
+
+
+def edge_distance(row):
+    ve = float(row[4])
+    return abs(ve / vep - 1) if ve > 0 else abs(ve / ven - 1) if ve < 0 else float('inf')
+
+
+near = next(i for i, r in enumerate(ref_rows) if r[7] == 'ok' and edge_distance(r) < 1e-9)
+far = next(i for i, r in enumerate(ref_rows) if r[7] == 'ok' and edge_distance(r) > 1e-3)
+bad = list(good)
+bad[near] = 'no_convergence'
+run(['reference', REF, write('edge.csv', bad), '1e-11'], 1)
+run(['reference', REF, write('edge.csv', bad), '1e-11', '--edge-resolution', '1e-9'], 0)
+bad[far] = 'no_convergence'
+run(['reference', REF, write('edge.csv', bad), '1e-11', '--edge-resolution', '1e-9'], 1)
+bad = list(good)
+bad[near] = 'not_stabilizable'   # a wrong status stays wrong near the edge
+run(['reference', REF, write('edge.csv', bad), '1e-11', '--edge-resolution', '1e-9'], 1)
+
 run(['reference', REF, write('short.csv', good[:-1])], 1)
 run(['outputs', good_path, write('short.csv', good[:-1]), '1'], 1)
 run(['reference', REF, write('garbage.csv', good[:3] + ['ok,1,2'] + good[4:])], 2)

@@ -199,6 +199,30 @@ static void test_read_generic_and_outputs(void **state)
     (void)remove("test_reference_out.csv");
 }
 
+static void test_parameter_and_edge(void **state)
+{
+    sdre_reference_row row;
+    double v = 0.0;
+    const char *path = write_file("test_reference_params.csv",
+                                  "# SDRE gains\n# Parameters: m=441.0 vep=0.43 ven=-0.21 dve=1e-06\n"
+                                  "h\n");
+    (void)state;
+    assert_true(sdre_reference_read_parameter(path, "vep", &v) && v == 0.43);
+    assert_true(sdre_reference_read_parameter(path, "ven", &v) && v == -0.21);
+    assert_true(sdre_reference_read_parameter(path, "dve", &v) && v == 1e-6);
+    assert_false(sdre_reference_read_parameter(path, "ve", &v));  /* a prefix is not a name */
+    assert_false(sdre_reference_read_parameter(path, "zeta", &v));
+    assert_false(sdre_reference_read_parameter("no/such/file", "vep", &v));
+    (void)remove("test_reference_params.csv");
+    memset(&row, 0, sizeof row);
+    row.in.x[4] = 0.43 * (1.0 + 1e-9);
+    ASSERT_CLOSE(sdre_reference_edge_distance(&row, 0.43, -0.21), 1e-9, 1e-6, 0.0);
+    row.in.x[4] = -0.21 * (1.0 - 1e-3); /* inside the dead band, on the negative side */
+    ASSERT_CLOSE(sdre_reference_edge_distance(&row, 0.43, -0.21), 1e-3, 1e-9, 0.0);
+    row.in.x[4] = 0.0;
+    assert_true(isinf(sdre_reference_edge_distance(&row, 0.43, -0.21)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -209,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_stats),
         cmocka_unit_test(test_read_hydraulic),
         cmocka_unit_test(test_read_generic_and_outputs),
+        cmocka_unit_test(test_parameter_and_edge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,10 +3,13 @@
  * @brief sdre-check-gains: compares gains with the 60-digit reference or with another build's
  *        gains, with the reference metric e (sdre_reference.h). Used by the tool and target tests.
  *
- *   sdre-check-gains reference REFERENCE.csv OUTPUT.csv [MAX_E]
+ *   sdre-check-gains reference REFERENCE.csv OUTPUT.csv [MAX_E] [--edge-resolution REL]
  *       OUTPUT holds one `status,K1..K5` line per row of REFERENCE (sdre-gain, gain_rows):
  *       every status must agree (ok against ok, anything else against not_stabilizable) and
- *       every ok row's e at most MAX_E (default: no bound).
+ *       every ok row's e at most MAX_E (default: no bound). With --edge-resolution, an ok row
+ *       whose spool position is within REL (relative) of a dead-band edge of the reference's
+ *       `# Parameters:` line may answer no_convergence (counted; the generic route's limit,
+ *       SDRE_GENERIC_EDGE_RESOLUTION).
  *   sdre-check-gains outputs HOST.csv TARGET.csv MAX_E
  *       two such outputs of the same rows (a target and the host build): statuses identical,
  *       e of each target gain against the host's at most MAX_E.
@@ -40,7 +43,8 @@ static size_t g_error_rows[MAX_ROWS];
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: sdre-check-gains reference REFERENCE.csv OUTPUT.csv [MAX_E]\n"
+    fprintf(f, "usage: sdre-check-gains reference REFERENCE.csv OUTPUT.csv [MAX_E] "
+               "[--edge-resolution REL]\n"
                "       sdre-check-gains outputs HOST.csv TARGET.csv MAX_E\n"
                "       sdre-check-gains demo HOST.txt TARGET.txt MAX_E MAX_POSITION_M "
                "MAX_COMMAND_V\n"
@@ -109,8 +113,12 @@ static int read_failed(sdre_reference_read_status status, const char *message)
     return 0;
 }
 
-static int check_reference(const char *ref_path, const char *out_path, double max_e)
+static int check_reference(const char *ref_path, const char *out_path, double max_e,
+                           double edge_resolution)
 {
+    double v_ep = 0.0;
+    double v_en = 0.0;
+    size_t unresolved = 0u;
     char message[256];
     size_t ref_count = 0u;
     size_t out_count = 0u;
@@ -125,6 +133,12 @@ static int check_reference(const char *ref_path, const char *out_path, double ma
                                                 message, sizeof message), message)) {
         return CHECK_USAGE;
     }
+    if (edge_resolution > 0.0 && (!sdre_reference_read_parameter(ref_path, "vep", &v_ep) ||
+                                  !sdre_reference_read_parameter(ref_path, "ven", &v_en))) {
+        fprintf(stderr, "sdre-check-gains: %s: no vep and ven in a '# Parameters:' line\n",
+                ref_path);
+        return CHECK_USAGE;
+    }
     if (out_count != ref_count) {
         printf("FAIL: %lu lines of output for %lu reference rows\n", (unsigned long)out_count,
                (unsigned long)ref_count);
@@ -134,6 +148,11 @@ static int check_reference(const char *ref_path, const char *out_path, double ma
         const sdre_reference_row *ref = &g_reference[i];
         const sdre_reference_output *out = &g_first[i];
         double r;
+        if (ref->ok && strcmp(out->status, "no_convergence") == 0 &&
+            sdre_reference_edge_distance(ref, v_ep, v_en) < edge_resolution) {
+            ++unresolved;
+            continue;
+        }
         if (ref->ok != out->ok) {
             if (mismatches < 10u) {
                 printf("status mismatch: row %lu (line %lu): reference %s, output '%s'\n",
@@ -157,6 +176,10 @@ static int check_reference(const char *ref_path, const char *out_path, double ma
     sdre_reference_stats_of(g_errors, compared, g_sorted, &st);
     printf("rows %lu, status mismatches %lu, entry relative difference max %.3e\n",
            (unsigned long)ref_count, (unsigned long)mismatches, entry_max);
+    if (edge_resolution > 0.0) {
+        printf("no_convergence within %.1e of a dead-band edge (allowed): %lu\n",
+               edge_resolution, (unsigned long)unresolved);
+    }
     print_stats("against the reference", compared, &st);
     if (mismatches > 0u || (compared > 0u && !(st.max <= max_e))) {
         printf("FAIL (bound e <= %.1e)\n", max_e);
@@ -432,11 +455,21 @@ int main(int argc, char **argv)
         printf("sdre-check-gains %s\n", SDRE_VERSION_STRING);
         return CHECK_PASS;
     }
-    if ((argc == 4 || argc == 5) && strcmp(argv[1], "reference") == 0) {
-        if (argc == 5 && !parse_bound(argv[4], &bounds[0])) {
+    if (argc >= 4 && strcmp(argv[1], "reference") == 0) {
+        /* REFERENCE OUTPUT [MAX_E] [--edge-resolution REL] */
+        int positional = argc;
+        if (argc >= 6 && strcmp(argv[argc - 2], "--edge-resolution") == 0) {
+            if (!parse_bound(argv[argc - 1], &bounds[1])) {
+                return CHECK_USAGE;
+            }
+            positional = argc - 2;
+        }
+        if (positional == 5 && !parse_bound(argv[4], &bounds[0])) {
             return CHECK_USAGE;
         }
-        return check_reference(argv[2], argv[3], bounds[0]);
+        if (positional == 4 || positional == 5) {
+            return check_reference(argv[2], argv[3], bounds[0], bounds[1]);
+        }
     }
     if (argc == 5 && strcmp(argv[1], "outputs") == 0) {
         if (!parse_bound(argv[4], &bounds[0])) {

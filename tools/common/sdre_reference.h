@@ -116,6 +116,21 @@ sdre_reference_read_status sdre_reference_read_hydraulic(const char *path, sdre_
                                                          char *message, size_t message_size);
 
 /**
+ * @brief The value of @p name in the `# Parameters: NAME=VALUE ...` comment line of a reference
+ *        file (the model the gains were computed for).
+ * @return true with @p value written; false when the file, the line or the name is missing or
+ *         the value does not parse.
+ */
+bool sdre_reference_read_parameter(const char *path, const char *name, double *value);
+
+/**
+ * @brief Relative distance |ve / v_edge - 1| of a row's spool position ve to the dead-band edge
+ *        on its side: @p v_ep (> 0) for ve > 0, @p v_en (< 0) for ve < 0.
+ * @return the distance; +Inf for ve == 0 or a NaN ve.
+ */
+double sdre_reference_edge_distance(const sdre_reference_row *row, double v_ep, double v_en);
+
+/**
  * @brief Read the generic file: `n A B Q r | status K(n)` per line, `#` comments.
  * @return as sdre_reference_read_hydraulic(); K is read only for status ok.
  */

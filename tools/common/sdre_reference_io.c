@@ -129,6 +129,44 @@ sdre_reference_read_status sdre_reference_read_hydraulic(const char *path, sdre_
     return status;
 }
 
+bool sdre_reference_read_parameter(const char *path, const char *name, double *value)
+{
+    static const char prefix[] = "# Parameters:";
+    const size_t name_len = strlen(name);
+    bool found = false;
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return false;
+    }
+    while (!found && sdre_csv_read_line(f, reference_line, sizeof reference_line) ==
+                         SDRE_CSV_LINE_OK) {
+        const char *cursor = reference_line + (sizeof prefix - 1u);
+        char token[128];
+        if (strncmp(reference_line, prefix, sizeof prefix - 1u) != 0) {
+            continue;
+        }
+        while (!found && sdre_csv_next_token(&cursor, token, sizeof token)) {
+            found = strncmp(token, name, name_len) == 0 && token[name_len] == '=' &&
+                    sdre_csv_parse_double(token + name_len + 1u, value);
+        }
+        break; /* one parameters line */
+    }
+    fclose(f);
+    return found;
+}
+
+double sdre_reference_edge_distance(const sdre_reference_row *row, double v_ep, double v_en)
+{
+    const double ve = row->in.x[4];
+    if (ve > 0.0) {
+        return fabs(ve / v_ep - 1.0);
+    }
+    if (ve < 0.0) {
+        return fabs(ve / v_en - 1.0);
+    }
+    return INFINITY;
+}
+
 sdre_reference_read_status sdre_reference_read_generic(const char *path,
                                                        sdre_reference_generic *cases,
                                                        size_t max_cases, size_t *count,
