@@ -170,10 +170,10 @@ static void test_sensor_faults(void **state)
         double volts;
         uint32_t bit;
     } cases[] = {
-        {0, NAN, SDRE_FAULT_POSITION_SENSOR}, {0, 9.999, SDRE_FAULT_POSITION_SENSOR},
-        {0, -INFINITY, SDRE_FAULT_POSITION_SENSOR}, {1, NAN, SDRE_FAULT_PRESSURE_A},
+        {0, (double)NAN, SDRE_FAULT_POSITION_SENSOR}, {0, 9.999, SDRE_FAULT_POSITION_SENSOR},
+        {0, -(double)INFINITY, SDRE_FAULT_POSITION_SENSOR}, {1, (double)NAN, SDRE_FAULT_PRESSURE_A},
         {1, -1.0, SDRE_FAULT_PRESSURE_A}, {2, 12.0, SDRE_FAULT_PRESSURE_B},
-        {3, NAN, SDRE_FAULT_SPOOL_SENSOR}, {3, -10.0, SDRE_FAULT_SPOOL_SENSOR},
+        {3, (double)NAN, SDRE_FAULT_SPOOL_SENSOR}, {3, -10.0, SDRE_FAULT_SPOOL_SENSOR},
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -198,7 +198,7 @@ static void test_sensor_faults(void **state)
 static void test_system_faults(void **state)
 {
     fixture *f = (fixture *)*state;
-    sdre_setpoint bad = {NAN, 0.0};
+    sdre_setpoint bad = {(double)NAN, 0.0};
     /* E-stop: safe command and valve disabled */
     f->dbl.in.estop_pressed = true;
     expect_safe(f, SDRE_FAULT_ESTOP, 0.0);
@@ -220,7 +220,7 @@ static void test_system_faults(void **state)
     expect_safe(f, SDRE_FAULT_TIME, 0.001);
     assert_int_equal(setup(state), 0);
     f = (fixture *)*state;
-    expect_safe(f, SDRE_FAULT_TIME, NAN);
+    expect_safe(f, SDRE_FAULT_TIME, (double)NAN);
     /* non-finite or out-of-stroke setpoint */
     assert_int_equal(setup(state), 0);
     f = (fixture *)*state;

@@ -136,12 +136,12 @@ static void test_structured_statuses(void **state)
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 0.0, method, &ws, K), SDRE_INVALID_INPUT);
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, -1.0, method, &ws, K), SDRE_INVALID_INPUT);
         assert_int_equal(sdre_gain_hydraulic(&p, x, -1.0, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
-        assert_int_equal(sdre_gain_hydraulic(&p, x, NAN, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
-        assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, INFINITY, method, &ws, K), SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_gain_hydraulic(&p, x, (double)NAN, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, (double)INFINITY, method, &ws, K), SDRE_INVALID_INPUT);
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e300, 1e-300, method, &ws, K), SDRE_INVALID_INPUT);
-        x[3] = NAN;
+        x[3] = (double)NAN;
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
-        x[3] = -INFINITY;
+        x[3] = -(double)INFINITY;
         assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
         x[3] = 0.0;
         assert_int_equal(sdre_gain_hydraulic(NULL, x, 1e6, 1.0, method, &ws, K), SDRE_INVALID_INPUT);
@@ -204,7 +204,7 @@ static void test_generic_statuses(void **state)
     /* unstable mode 2 that the input cannot reach: no stabilizing solution */
     const double A[4] = {-1.0, 0.0, 0.0, 2.0}, B[2] = {1.0, 0.0}, Q[4] = {1, 0, 0, 1};
     const double Qasym[4] = {1, 0.5, 0.0, 1}, Qneg[4] = {-1, 0, 0, 1};
-    const double Anan[4] = {-1.0, NAN, 0.0, 2.0};
+    const double Anan[4] = {-1.0, (double)NAN, 0.0, 2.0};
     double K[2];
     sdre_complex eig[4];
     (void)state;

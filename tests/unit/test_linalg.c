@@ -184,7 +184,7 @@ static void test_hessenberg_structure(void **state)
 
 static void test_hqr_bad_input(void **state)
 {
-    double a[4] = {1, 2, 3, NAN};
+    double a[4] = {1, 2, 3, (double)NAN};
     sdre_complex e[2];
     (void)state;
     assert_int_equal(sdre_hqr(2, 2, a, e), SDRE_INVALID_INPUT);
@@ -251,7 +251,7 @@ static void test_poly_roots_bad_input(void **state)
     c[2] = 1.0;
     c[0] = 0.0;
     assert_int_equal(sdre_poly_roots(2, c, false, 10, roots, NULL), SDRE_INVALID_INPUT);
-    c[0] = INFINITY;
+    c[0] = (double)INFINITY;
     assert_int_equal(sdre_poly_roots(2, c, false, 10, roots, NULL), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_poly_roots(2, NULL, false, 10, roots, NULL), SDRE_INVALID_INPUT);
 }
@@ -302,7 +302,7 @@ static void test_place_statuses(void **state)
     assert_int_equal(sdre_place_single_input(9, A, B, poles, 0.0, K), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_place_single_input(2, NULL, B, poles, 0.0, K), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_place_single_input(2, A, B, poles, -1.0, K), SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_place_single_input(2, A, B, poles, NAN, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, A, B, poles, (double)NAN, K), SDRE_INVALID_INPUT);
     {
         /* nearly unreachable: mode 2 gets 1e-17 of the input. Controllable for tol 0 (an exact
          * rule decides), not for the generic tolerance. */

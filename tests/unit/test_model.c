@@ -15,7 +15,7 @@ static void test_defaults_and_check(void **state)
     p.deadband_neg_V = 0.1;
     assert_int_equal(sdre_model_params_check(&p), SDRE_INVALID_INPUT);
     sdre_model_params_default(&p);
-    p.bulk_modulus_Pa = NAN;
+    p.bulk_modulus_Pa = (double)NAN;
     assert_int_equal(sdre_model_params_check(&p), SDRE_INVALID_INPUT);
     sdre_model_params_default(&p);
     p.mass_kg = 0.0;
@@ -126,14 +126,14 @@ static void test_sdc_rules(void **state)
     ASSERT_CLOSE(s.a15, -993.26 / (441.0 * 1e-6), 1e-14, 0.0);
     /* non-finite state: invalid, output untouched */
     memset(&s, 0x5a, sizeof s);
-    x[1] = NAN;
+    x[1] = (double)NAN;
     assert_int_equal(sdre_model_sdc(&p, x, &s), SDRE_INVALID_INPUT);
     {
         sdre_sdc pattern;
         memset(&pattern, 0x5a, sizeof pattern);
         assert_memory_equal(&s, &pattern, sizeof s);
     }
-    x[1] = INFINITY;
+    x[1] = (double)INFINITY;
     assert_int_equal(sdre_model_sdc(&p, x, &s), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_model_sdc(NULL, x, &s), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_model_sdc(&p, NULL, &s), SDRE_INVALID_INPUT);

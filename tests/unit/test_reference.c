@@ -60,13 +60,13 @@ static void test_error_non_finite(void **state)
         /* NaN in any position of either gain, even next to a larger difference elsewhere. */
         memcpy(K, k_ref, sizeof K);
         K[0] = 1e6;
-        K[i] = NAN;
+        K[i] = (double)NAN;
         assert_true(isnan(sdre_reference_error(K, k_ref)));
         memcpy(R, k_ref, sizeof R);
-        R[i] = NAN;
+        R[i] = (double)NAN;
         assert_true(isnan(sdre_reference_error(k_ref, R)));
         memcpy(K, k_ref, sizeof K);
-        K[i] = INFINITY;
+        K[i] = (double)INFINITY;
         assert_true(isinf(sdre_reference_error(K, k_ref)));
     }
     memset(R, 0, sizeof R);
@@ -77,7 +77,7 @@ static void test_normwise(void **state)
 {
     const double ref[3] = {3.0, 0.0, 4.0};
     const double K[3] = {3.0, 0.5, 4.0};
-    const double bad[3] = {3.0, NAN, 4.0};
+    const double bad[3] = {3.0, (double)NAN, 4.0};
     const double zero[3] = {0.0, 0.0, 0.0};
     (void)state;
     ASSERT_CLOSE(sdre_reference_normwise_error(3u, K, ref), 0.1, 1e-15, 0.0);
@@ -89,7 +89,7 @@ static void test_normwise(void **state)
 static void test_stats(void **state)
 {
     const double e[5] = {3e-15, 1e-16, 7e-14, 2e-15, 5e-16};
-    const double with_nan[4] = {1e-16, NAN, 1e-12, NAN};
+    const double with_nan[4] = {1e-16, (double)NAN, 1e-12, (double)NAN};
     double sorted[5];
     sdre_reference_stats st;
     (void)state;

@@ -361,7 +361,7 @@ static int read_demo(const char *path, sdre_reference_output *gains, demo_tick *
                 g->ok = strcmp(fields[2], "ok") == 0;
                 g->line = line_no;
                 for (k = 0u; k < SDRE_REFERENCE_N; ++k) {
-                    g->K[k] = NAN;
+                    g->K[k] = (double)NAN;
                     bad = bad || (g->ok && !parse_bits(fields[3u + k], &g->K[k]));
                 }
                 ++out->gain_count;
@@ -446,7 +446,7 @@ static int check_demo(const char *host_path, const char *target_path, double max
 
 int main(int argc, char **argv)
 {
-    double bounds[3] = {INFINITY, 0.0, 0.0};
+    double bounds[3] = {(double)INFINITY, 0.0, 0.0};
     if (argc == 2 && strcmp(argv[1], "--help") == 0) {
         usage(stdout);
         return CHECK_PASS;

@@ -61,7 +61,7 @@ static void fill_nan(double *K, size_t n)
 {
     size_t i;
     for (i = 0u; i < n; ++i) {
-        K[i] = NAN;
+        K[i] = (double)NAN;
     }
 }
 
@@ -164,7 +164,7 @@ double sdre_reference_edge_distance(const sdre_reference_row *row, double v_ep, 
     if (ve < 0.0) {
         return fabs(ve / v_en - 1.0);
     }
-    return INFINITY;
+    return (double)INFINITY;
 }
 
 sdre_reference_read_status sdre_reference_read_generic(const char *path,

@@ -17,7 +17,7 @@ double sdre_reference_error(const double K[SDRE_REFERENCE_N], const double K_ref
     for (i = 0u; i < SDRE_REFERENCE_N; ++i) {
         const double d = fabs(K[i] - K_ref[i]) * sdre_reference_scale[i];
         if (isnan(d) || isnan(K_ref[i])) {
-            return NAN;
+            return (double)NAN;
         }
         if (d > largest) {
             largest = d;
@@ -25,7 +25,7 @@ double sdre_reference_error(const double K[SDRE_REFERENCE_N], const double K_ref
         total += fabs(K_ref[i]) * sdre_reference_scale[i];
     }
     if (!(total > 0.0) || isinf(total)) {
-        return NAN;
+        return (double)NAN;
     }
     return largest / total;
 }
@@ -36,18 +36,18 @@ double sdre_reference_normwise_error(size_t n, const double *K, const double *K_
     double den = 0.0;
     size_t i;
     if (n == 0u) {
-        return NAN;
+        return (double)NAN;
     }
     for (i = 0u; i < n; ++i) {
         const double d = K[i] - K_ref[i];
         if (isnan(d) || isnan(K_ref[i])) {
-            return NAN;
+            return (double)NAN;
         }
         num += d * d;
         den += K_ref[i] * K_ref[i];
     }
     if (!(den > 0.0) || isinf(den)) {
-        return NAN;
+        return (double)NAN;
     }
     return sqrt(num / den);
 }
@@ -67,8 +67,8 @@ void sdre_reference_stats_of(const double *errors, size_t count, double *scratch
     size_t i;
     stats->count = count;
     stats->nan_count = 0u;
-    stats->median = NAN;
-    stats->max = NAN;
+    stats->median = (double)NAN;
+    stats->max = (double)NAN;
     stats->max_index = 0u;
     if (count == 0u) {
         return;
