@@ -26,8 +26,9 @@ if(TARGET sdre_lapacke)
     add_library(sdre_lapack_reference STATIC
       ${CMAKE_CURRENT_LIST_DIR}/sdre_lapack_reference.cpp)
     target_include_directories(sdre_lapack_reference PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-    target_link_libraries(sdre_lapack_reference PUBLIC sdre_lapacke)
-    target_compile_options(sdre_lapack_reference PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+    # dladdr/dlinfo (glibc): which LAPACK and BLAS the process actually loaded.
+    target_link_libraries(sdre_lapack_reference PUBLIC sdre_lapacke PRIVATE ${CMAKE_DL_LIBS})
+    target_compile_options(sdre_lapack_reference PRIVATE ${SDRE_HOST_CXX_FLAGS})
   endif()
 else()
   set(SDRE_LAPACKE_FOUND FALSE)
