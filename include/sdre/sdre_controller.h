@@ -2,14 +2,26 @@
  * @file sdre_controller.h
  * @brief The 1 kHz SDRE position controller: one sdre_controller_step() per tick.
  *
- *   HAL read (V) -> validity and calibration (SI) -> filtering and estimation of ydot, vedot
- *   -> reference x_d = [ydot_d, y_d, 0, 0, 0] -> SDC model -> gain K(x) -> u = -K (x - x_d)
- *   -> limits -> supervisor -> HAL write (V)
+ * A tick is a pipeline of stages, each a module of its own (docs/design.md section 6):
+ *
+ *   acquisition  HAL read (V), calibration (SI), validity window per sensor
+ *                (firmware/sdre_acquisition.c)
+ *   estimation   SVFs for y, ydot and ve, vedot, low-pass for P_L, priming
+ *                (sdre_estimator.h, firmware/sdre_estimator.c)
+ *   reference    the demand: x_d = [ydot_d, y_d, 0, 0, 0] and feed-forward u_ff = 0 from the
+ *                setpoint (firmware/sdre_demand.c)
+ *   law          SDC model -> gain K(x), the last valid one held on a non-OK status
+ *                -> u = u_ff - K (x - x_d) (+ optional dead-band inverse) -> DAC limits
+ *                (firmware/sdre_law.c)
+ *   supervisor   time, E-stop, stroke limit, frozen-position plausibility, fault latch, safe
+ *                command (firmware/sdre_supervisor.c)
+ *   -> HAL write (V); the report is filled once, at the end, from the stages' results.
  *
  * Estimation: position and spool LVDT each pass a critically damped second-order state-variable
  * filter (SVF) discretised exactly for the tick with a first-order hold; its two states are the
  * filtered signal and its derivative, so ydot and vedot come out band-limited (noise gain bounded
- * by the bandwidth) instead of from a raw difference quotient, and a ramp's rate is exact. P_L = P_A - P_B passes a first-order low-pass.
+ * by the bandwidth) instead of from a raw difference quotient, and a ramp's rate is exact.
+ * P_L = P_A - P_B passes a first-order low-pass.
  *
  * Gain policy: when the gain is not SDRE_OK (the spool crosses the dead band twice per motion
  * cycle, so SDRE_NOT_STABILIZABLE is routine) the last valid gain is held and counted; the first
@@ -33,6 +45,7 @@
 #include "sdre_model.h"
 #include "sdre_gain.h"
 #include "sdre_hal.h"
+#include "sdre_estimator.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -122,52 +135,47 @@ typedef enum sdre_tick_outcome {
 /** Everything a tick computed, for logging. */
 typedef struct sdre_tick_report {
     double time_s;                       /**< tick time (s) */
-    double position_m;                   /**< calibrated position (m) */
-    double pressure_a_Pa;                /**< calibrated chamber A (Pa) */
-    double pressure_b_Pa;                /**< calibrated chamber B (Pa) */
-    double spool_V;                      /**< calibrated spool position (V) */
-    double state[SDRE_MODEL_N];          /**< estimated state x used by the law */
+    double position_m;                   /**< calibrated position (m); 0 when invalid */
+    double pressure_a_Pa;                /**< calibrated chamber A (Pa); 0 when invalid */
+    double pressure_b_Pa;                /**< calibrated chamber B (Pa); 0 when invalid */
+    double spool_V;                      /**< calibrated spool position (V); 0 when invalid */
+    double state[SDRE_MODEL_N];          /**< estimated state x used by the law; on a safe tick
+                                              the last good state */
     double reference[SDRE_MODEL_N];      /**< x_d */
-    double gain[SDRE_MODEL_N];           /**< gain applied */
-    double u_unlimited_V;                /**< -K (x - x_d) before limits (V) */
+    double gain[SDRE_MODEL_N];           /**< gain applied; on a safe tick the held gain as the
+                                              tick found it */
+    double u_unlimited_V;                /**< -K (x - x_d) (+ dead-band term) before limits (V);
+                                              on a safe tick the safe command */
     double u_V;                          /**< command written (V) */
-    sdre_status gain_status;             /**< status of this tick's gain computation */
-    uint32_t faults;                     /**< latched fault bits */
+    sdre_status gain_status;             /**< status of this tick's gain computation;
+                                              SDRE_NOT_STABILIZABLE on a safe tick */
+    uint32_t faults;                     /**< latched fault bits, after this tick's write */
     sdre_tick_outcome outcome;
+    bool saturated;                      /**< the law's command was at a DAC limit (u_V equal
+                                              to dac_min_V or dac_max_V); false on a safe tick */
 } sdre_tick_report;
-
-/** Second-order state-variable filter: critically damped low-pass, discretised exactly for an
- *  input linear between samples (first-order hold). */
-typedef struct sdre_svf {
-    double phi[4];    /**< transition matrix, row-major */
-    double gamma[2];  /**< input vector of the sample value */
-    double gamma1[2]; /**< input vector of the slope between samples */
-    double inv_tick;  /**< 1 / tick (1/s) */
-    double value;     /**< filtered signal */
-    double rate;      /**< its derivative (per s) */
-    double last_input; /**< previous sample */
-} sdre_svf;
 
 /** Controller state. Caller-owned; treat the fields as read-only. */
 typedef struct sdre_controller {
     sdre_controller_config cfg;
-    sdre_svf position_filter;
-    sdre_svf spool_filter;
-    double pressure_alpha;               /**< first-order filter coefficient */
-    double pressure_filtered_Pa;
-    bool primed;                         /**< filters hold a valid reading */
-    double gain[SDRE_MODEL_N];           /**< last valid gain */
+    sdre_estimator estimator;            /**< estimation stage: filters, priming */
+    double gain[SDRE_MODEL_N];           /**< last valid gain (held by the law) */
     double state[SDRE_MODEL_N];          /**< last good estimated state */
-    double last_time_s;
-    bool has_time;
-    uint32_t faults_latched;
+    sdre_gain_ws ws;                     /**< the law's gain workspace */
+    /* The supervisor's memory. */
+    double last_time_s;                  /**< last accepted tick time (s) */
+    bool has_time;                       /**< last_time_s holds an accepted time */
+    uint32_t faults_latched;             /**< SDRE_FAULT_* bits, latched until
+                                              sdre_controller_clear_faults() */
+    uint32_t implausible_ticks;          /**< current run of frozen-position evidence */
+    /* Counters since init. */
     uint32_t ticks;                      /**< ticks stepped */
     uint32_t gain_holds;                 /**< ticks that used a held gain */
     uint32_t gain_failures;              /**< of those, ticks whose gain failed for a reason
                                               other than SDRE_NOT_STABILIZABLE */
     uint32_t fault_ticks;                /**< ticks in the safe state */
-    uint32_t implausible_ticks;          /**< current run of frozen-position evidence */
-    sdre_gain_ws ws;
+    uint32_t saturated_ticks;            /**< ticks whose command was at a DAC limit
+                                              (sdre_tick_report::saturated) */
 } sdre_controller;
 
 /** @brief The paper's set-up: default model, q = 1e6, r = 1, 160 Hz position filter (chosen in
@@ -191,18 +199,21 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
  * |u| < cfg.deadband_blend_V; then limited to the DAC range. The paper's law has no such term:
  * without it slow, small motions keep a static error of about
  * ((v_ep - v_e0)/k_e + K_ve v_ep) / K_y (0.9 mm at q = 1e6), see docs/sil.md.
+ * Counters: ticks always; gain_holds (and gain_failures) when the law ran with a held gain;
+ * fault_ticks on SDRE_TICK_SAFE; saturated_ticks when the law's command was at a DAC limit.
  * @param sp reference of this tick (NULL: hold the measured position, zero velocity).
  * @param[out] report what the tick did (may be NULL).
  * @return SDRE_TICK_CONTROL, SDRE_TICK_HELD_GAIN, or SDRE_TICK_SAFE when a fault is latched (then
- *         the valve got cfg.valve_safe_V). With a NULL @p c or @p hal nothing is written and
- *         SDRE_TICK_SAFE is returned.
+ *         the valve got cfg.valve_safe_V). With a NULL @p c, @p hal or HAL operation nothing is
+ *         written (not even the report) and SDRE_TICK_SAFE is returned.
  */
 sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, double time_s,
                                        const sdre_setpoint *sp, sdre_tick_report *report);
 
 /**
- * @brief Clear latched faults (operator reset). Filters re-prime on the next valid reading.
- * @return true when the faults were cleared.
+ * @brief Clear latched faults (operator reset). Filters re-prime on the next valid reading and
+ *        the frozen-position check needs cfg.plausibility_ticks ticks of evidence again.
+ * @return true when the faults were cleared; false for a NULL @p c.
  */
 bool sdre_controller_clear_faults(sdre_controller *c);
 

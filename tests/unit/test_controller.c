@@ -1,5 +1,7 @@
-/* The controller against a HAL test double: the control law, gain hold in the dead band,
- * estimation, limits, and every fault path (safe valve command, nothing non-finite written). */
+/* The controller against a HAL test double: the stages in sequence (the control law, gain hold
+ * in the dead band, estimation, limits and the saturation count), the report, and every fault
+ * path (safe valve command, nothing non-finite written). The stages on their own:
+ * test_acquisition, test_estimator, test_demand, test_law, test_supervisor. */
 #include "test_util.h"
 #include "sdre.h"
 
@@ -92,12 +94,32 @@ static void test_saturation(void **state)
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
     sdre_setpoint sp = {-0.15, 0.0}; /* 0.16 m error x sqrt(q/r) = 707 V/m: far beyond the DAC */
+    assert_int_equal(f->ctl.saturated_ticks, 0);
     sdre_controller_step(&f->ctl, &f->hal, 0.0, &sp, &rep);
     assert_true(rep.u_unlimited_V < -10.0);
     assert_true(rep.u_V == -10.0 && f->dbl.last_out.valve_V == -10.0);
+    assert_true(rep.saturated);
+    assert_int_equal(f->ctl.saturated_ticks, 1); /* counted at the lower limit */
     sp.position_m = 0.18;
     sdre_controller_step(&f->ctl, &f->hal, 0.001, &sp, &rep);
     assert_true(rep.u_unlimited_V > 10.0 && rep.u_V == 10.0);
+    assert_true(rep.saturated);
+    assert_int_equal(f->ctl.saturated_ticks, 2); /* and at the upper one */
+    /* inside the range: not counted */
+    sp.position_m = rep.state[SDRE_X_Y];
+    sp.velocity_m_s = rep.state[SDRE_X_YDOT];
+    sdre_controller_step(&f->ctl, &f->hal, 0.002, &sp, &rep);
+    assert_true(fabs(rep.u_V) < 10.0);
+    assert_false(rep.saturated);
+    assert_int_equal(f->ctl.saturated_ticks, 2);
+    /* a safe tick writes the safe command, which is no saturation */
+    sp.position_m = -0.15;
+    f->dbl.in.estop_pressed = true;
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.003, &sp, &rep), SDRE_TICK_SAFE);
+    assert_false(rep.saturated);
+    assert_int_equal(f->ctl.saturated_ticks, 2);
+    assert_int_equal(f->ctl.ticks, 4);
+    assert_int_equal(f->ctl.fault_ticks, 1);
 }
 
 static void test_gain_hold_in_dead_band(void **state)
@@ -115,11 +137,11 @@ static void test_gain_hold_in_dead_band(void **state)
     assert_int_equal(f->ctl.gain_failures, 0);
     /* leave the dead band: a fresh gain; then back in: that last gain is held */
     set_readings(&f->dbl, 0.0, 0.0, 1.5);
-    f->ctl.primed = false;
+    sdre_estimator_restart(&f->ctl.estimator); /* take the new reading as it is */
     assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.001, &sp, &rep), SDRE_TICK_CONTROL);
     memcpy(initial, rep.gain, sizeof initial);
     set_readings(&f->dbl, 0.0, 0.0, 0.1);
-    f->ctl.primed = false;
+    sdre_estimator_restart(&f->ctl.estimator);
     assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.002, &sp, &rep), SDRE_TICK_HELD_GAIN);
     assert_memory_equal(rep.gain, initial, sizeof initial);
     assert_int_equal(f->ctl.gain_holds, 2);
@@ -213,11 +235,15 @@ static void test_system_faults(void **state)
     f = (fixture *)*state;
     f->dbl.read_status = SDRE_HAL_IO_ERROR;
     expect_safe(f, SDRE_FAULT_HAL_READ, 0.0);
-    /* time going backwards or NaN */
+    /* time going backwards, standing still, or NaN */
     assert_int_equal(setup(state), 0);
     f = (fixture *)*state;
     run_ticks(f, 3, 0.0, NULL);
     expect_safe(f, SDRE_FAULT_TIME, 0.001);
+    assert_int_equal(setup(state), 0);
+    f = (fixture *)*state;
+    run_ticks(f, 3, 0.0, NULL);
+    expect_safe(f, SDRE_FAULT_TIME, 0.002); /* the same time stamp twice */
     assert_int_equal(setup(state), 0);
     f = (fixture *)*state;
     expect_safe(f, SDRE_FAULT_TIME, (double)NAN);
@@ -262,6 +288,15 @@ static void test_frozen_position_sensor(void **state)
                              SDRE_TICK_SAFE);
     }
     expect_safe(f, SDRE_FAULT_POSITION_PLAUSIBILITY, 1e-3 * (n - 1));
+    /* an operator reset with the sensor still frozen: the fault re-latches after exactly
+     * plausibility_ticks ticks of new evidence (the filters prime again, rate 0) */
+    assert_true(sdre_controller_clear_faults(&f->ctl));
+    assert_int_equal(f->ctl.implausible_ticks, 0);
+    for (k = 0; k + 1 < n; ++k) {
+        assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 1e-3 * (n + k), NULL, NULL),
+                             SDRE_TICK_SAFE);
+    }
+    expect_safe(f, SDRE_FAULT_POSITION_PLAUSIBILITY, 1e-3 * (2 * n - 1));
     /* the same reading with the spool in the dead band is plausible (no flow) */
     assert_int_equal(setup(state), 0);
     f = (fixture *)*state;
@@ -334,16 +369,48 @@ static void test_config_validation(void **state)
     assert_int_equal(sdre_controller_init(&ctl, NULL), SDRE_INVALID_INPUT);
 }
 
-static void test_sine_generator(void **state)
+static void test_report_of_a_safe_tick(void **state)
 {
-    const sdre_sine gen = {0.04, 1.0, 0.0};
-    sdre_setpoint sp;
-    (void)state;
-    sdre_sine_setpoint(&gen, 0.25, &sp);
-    ASSERT_CLOSE(sp.position_m, 0.04, 1e-15, 0.0);
-    ASSERT_CLOSE(sp.velocity_m_s, 0.0, 1.0, 1e-15);
-    sdre_sine_setpoint(&gen, 0.0, &sp);
-    ASSERT_CLOSE(sp.velocity_m_s, 0.04 * 2.0 * 3.14159265358979323846, 1e-15, 0.0);
+    /* A tick that ends safe reports the readings it got, the demand, and the state and gain it
+     * started from; the command in the report is the safe one. */
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    sdre_setpoint sp = {0.015, 0.0};
+    double last_state[5], last_gain[5];
+    run_ticks(f, 5, 0.0, &sp);
+    memcpy(last_state, f->ctl.state, sizeof last_state);
+    memcpy(last_gain, f->ctl.gain, sizeof last_gain);
+    f->dbl.in.pressure_b_V = (double)NAN;
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.005, &sp, &rep), SDRE_TICK_SAFE);
+    assert_true(rep.time_s == 0.005);
+    ASSERT_CLOSE(rep.position_m, 0.01, 1e-15, 0.0);
+    ASSERT_CLOSE(rep.pressure_a_Pa, 3.5e6, 1e-15, 0.0);
+    assert_true(rep.pressure_b_Pa == 0.0); /* the invalid reading */
+    assert_true(rep.spool_V == 2.0);
+    assert_memory_equal(rep.state, last_state, sizeof last_state);
+    assert_memory_equal(rep.gain, last_gain, sizeof last_gain);
+    assert_true(rep.reference[SDRE_X_Y] == 0.015 && rep.reference[SDRE_X_YDOT] == 0.0);
+    assert_true(rep.u_V == f->cfg.valve_safe_V && rep.u_unlimited_V == f->cfg.valve_safe_V);
+    assert_int_equal(rep.gain_status, SDRE_NOT_STABILIZABLE);
+    assert_int_equal(rep.faults, SDRE_FAULT_PRESSURE_B);
+    assert_int_equal(rep.outcome, SDRE_TICK_SAFE);
+    assert_false(rep.saturated);
+}
+
+static void test_non_finite_command(void **state)
+{
+    /* A held gain that overflows the command (injected: no valid configuration produces one)
+     * latches SDRE_FAULT_COMMAND and the safe command goes out instead. */
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    set_readings(&f->dbl, 0.0, 1e6, 0.2); /* dead band: the gain is held */
+    f->ctl.gain[SDRE_X_PL] = 1e308;
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.0, NULL, &rep), SDRE_TICK_SAFE);
+    assert_int_equal(rep.faults, SDRE_FAULT_COMMAND);
+    assert_true(f->dbl.last_out.valve_V == f->cfg.valve_safe_V && f->dbl.last_out.valve_enable);
+    assert_true(rep.u_V == f->cfg.valve_safe_V);
+    assert_int_equal(f->ctl.gain_holds, 1);
+    assert_int_equal(f->ctl.fault_ticks, 1);
 }
 
 int main(void)
@@ -357,8 +424,9 @@ int main(void)
         cmocka_unit_test_setup(test_system_faults, setup),
         cmocka_unit_test_setup(test_frozen_position_sensor, setup),
         cmocka_unit_test_setup(test_deadband_compensation, setup),
+        cmocka_unit_test_setup(test_report_of_a_safe_tick, setup),
+        cmocka_unit_test_setup(test_non_finite_command, setup),
         cmocka_unit_test(test_config_validation),
-        cmocka_unit_test(test_sine_generator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

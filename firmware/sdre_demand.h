@@ -1,0 +1,33 @@
+/* Reference stage of the controller tick (internal): what the law tracks in this tick, the
+ * demand, from the tick's setpoint. */
+#ifndef SDRE_DEMAND_H
+#define SDRE_DEMAND_H
+
+#include <stdint.h>
+#include "sdre_controller.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The demand of one tick: desired state and feed-forward command. The law applies
+ *  u = u_ff_V - K (x - x_d) (sdre_law.h). */
+typedef struct sdre_demand {
+    double x_d[SDRE_MODEL_N]; /**< desired state, SDRE_X_* order (m/s, m, Pa, V/s, V) */
+    double u_ff_V;            /**< feed-forward command (V); 0 for a setpoint (the paper's law) */
+} sdre_demand;
+
+/**
+ * @brief Demand of the setpoint @p sp: x_d = [ydot_d, y_d, 0, 0, 0], u_ff_V = 0. A NULL @p sp
+ *        holds the estimated position @p x [SDRE_X_Y] at zero velocity.
+ * @p d is filled in every case.
+ * @return 0; SDRE_FAULT_SETPOINT when y_d or ydot_d is not finite or |y_d| > cfg->stroke_limit_m.
+ */
+uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg, const sdre_setpoint *sp,
+                                   const double x[SDRE_MODEL_N], sdre_demand *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SDRE_DEMAND_H */

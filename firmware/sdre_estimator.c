@@ -1,0 +1,113 @@
+/* Estimation stage: state-variable filters for y, ydot and ve, vedot, the P_L low-pass
+ * (see sdre_estimator.h). */
+#include "sdre_estimator.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define SDRE_PI 3.14159265358979323846
+
+/* Exact discretisation of x'' + 2 w x' + w^2 x = w^2 u (critically damped) for an input that is
+ * linear between samples (first-order hold): the measured signal is a sampled continuous one,
+ * so a ramp is reproduced exactly: rate = slope with no sampling bias (a zero-order hold reads
+ * a ramp's rate 0.8 % low at 50 Hz and 8 % low at 160 Hz), value lagging by exactly 2 / w.
+ *   x[k+1] = Phi x[k] + Gamma0 u[k] + Gamma1 (u[k+1] - u[k]) / T
+ *   Phi = e^{AT} = e^{-wT} [1 + wT, T; -w^2 T, 1 - wT]
+ *   Gamma0 = A^-1 (Phi - I) B,  Gamma1 = T Gamma0 - A^-1 (T Phi B - Gamma0)
+ * with B = [0; w^2] and A^-1 = [-2/w, -1/w^2; 1, 0]. */
+static void svf_design(sdre_svf *f, double bandwidth_hz, double tick_s)
+{
+    const double w = 2.0 * SDRE_PI * bandwidth_hz;
+    const double T = tick_s;
+    const double decay = exp(-w * T);
+    const double b2 = w * w;
+    double pb0, pb1, t0, t1;
+    f->phi[0] = decay * (1.0 + w * T);
+    f->phi[1] = decay * T;
+    f->phi[2] = -decay * w * w * T;
+    f->phi[3] = decay * (1.0 - w * T);
+    /* Gamma0 = A^-1 (Phi - I) B: (Phi - I) B = [phi01 b2; (phi11 - 1) b2] */
+    pb0 = f->phi[1] * b2;
+    pb1 = (f->phi[3] - 1.0) * b2;
+    f->gamma[0] = -2.0 / w * pb0 - pb1 / b2;
+    f->gamma[1] = pb0;
+    /* Gamma1 = T Gamma0 - A^-1 (T Phi B - Gamma0) */
+    t0 = T * f->phi[1] * b2 - f->gamma[0];
+    t1 = T * f->phi[3] * b2 - f->gamma[1];
+    f->gamma1[0] = T * f->gamma[0] - (-2.0 / w * t0 - t1 / b2);
+    f->gamma1[1] = T * f->gamma[1] - t0;
+    f->inv_tick = 1.0 / T;
+    f->value = 0.0;
+    f->rate = 0.0;
+    f->last_input = 0.0;
+}
+
+static void svf_prime(sdre_svf *f, double input)
+{
+    f->value = input;
+    f->rate = 0.0;
+    f->last_input = input;
+}
+
+static void svf_update(sdre_svf *f, double input)
+{
+    const double slope = (input - f->last_input) * f->inv_tick;
+    const double value = f->phi[0] * f->value + f->phi[1] * f->rate +
+                         f->gamma[0] * f->last_input + f->gamma1[0] * slope;
+    const double rate = f->phi[2] * f->value + f->phi[3] * f->rate +
+                        f->gamma[1] * f->last_input + f->gamma1[1] * slope;
+    f->value = value;
+    f->rate = rate;
+    f->last_input = input;
+}
+
+void sdre_estimator_init(sdre_estimator *est, double position_filter_hz, double spool_filter_hz,
+                         double pressure_filter_hz, double tick_s)
+{
+    if (est == NULL) {
+        return;
+    }
+    svf_design(&est->position_filter, position_filter_hz, tick_s);
+    svf_design(&est->spool_filter, spool_filter_hz, tick_s);
+    est->pressure_alpha = 1.0 - exp(-2.0 * SDRE_PI * pressure_filter_hz * tick_s);
+    est->pressure_filtered_Pa = 0.0;
+    est->primed = false;
+}
+
+void sdre_estimator_update(sdre_estimator *est, double position_m, double pressure_a_Pa,
+                           double pressure_b_Pa, double spool_V)
+{
+    const double pl = pressure_a_Pa - pressure_b_Pa;
+    if (est == NULL) {
+        return;
+    }
+    if (!est->primed) {
+        svf_prime(&est->position_filter, position_m);
+        svf_prime(&est->spool_filter, spool_V);
+        est->pressure_filtered_Pa = pl;
+        est->primed = true;
+    } else {
+        svf_update(&est->position_filter, position_m);
+        svf_update(&est->spool_filter, spool_V);
+        est->pressure_filtered_Pa += est->pressure_alpha * (pl - est->pressure_filtered_Pa);
+    }
+}
+
+void sdre_estimator_state(const sdre_estimator *est, double x[SDRE_MODEL_N])
+{
+    if (est == NULL || x == NULL) {
+        return;
+    }
+    x[SDRE_X_YDOT] = est->position_filter.rate;
+    x[SDRE_X_Y] = est->position_filter.value;
+    x[SDRE_X_PL] = est->pressure_filtered_Pa;
+    x[SDRE_X_VEDOT] = est->spool_filter.rate;
+    x[SDRE_X_VE] = est->spool_filter.value;
+}
+
+void sdre_estimator_restart(sdre_estimator *est)
+{
+    if (est != NULL) {
+        est->primed = false;
+    }
+}
