@@ -34,7 +34,11 @@ set(include_dirs "")
 math(EXPR last "${count} - 1")
 foreach(i RANGE ${last})
   string(JSON command GET "${commands}" ${i} command)
-  string(FIND "${command}" "${SOURCE_DIR}/" at)
+  # The consumer's own files and the prefix may lie below the source tree (a build directory
+  # inside the clone); anything else there must not be named.
+  string(REPLACE "${WORK}" "" stripped "${command}")
+  string(REPLACE "${PREFIX}" "" stripped "${stripped}")
+  string(FIND "${stripped}" "${SOURCE_DIR}/" at)
   if(NOT at EQUAL -1)
     message(FATAL_ERROR "the consumer's compile names the source tree:\n${command}")
   endif()
