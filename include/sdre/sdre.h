@@ -6,6 +6,8 @@
 #include "sdre_model.h"
 #include "sdre_linalg.h"
 #include "sdre_gain.h"
+#include "sdre_trajectory.h"
+#include "sdre_inverse.h"
 #include "sdre_hal.h"
 #include "sdre_controller.h"
 #endif

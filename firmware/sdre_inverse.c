@@ -1,0 +1,386 @@
+/* Flat-output inverse of the model (eqs. 7, 9-12) with truncated-Taylor jets; sdre_inverse.h. */
+#include "sdre_inverse.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Above this scaled excess the soft limiter is 1 to double precision (1 - z^-4/4). */
+#define LIMITER_FLAT_BEYOND 1e8
+
+/* A quantity and its first three time derivatives. Every operation computes order k from
+ * orders <= k only, so a jet whose top order is unknown (set to 0) still carries exact lower
+ * orders: from Q_L on only orders 0..2 are meaningful (Q_L uses P_L', and P_L''' is the
+ * highest the reference's y^(5) provides). */
+typedef struct jet {
+    double d[4];
+} jet;
+
+static jet jet_scaled_sum(double a, jet x, double b, jet y)
+{
+    jet r;
+    int k;
+    for (k = 0; k < 4; ++k) {
+        r.d[k] = a * x.d[k] + b * y.d[k];
+    }
+    return r;
+}
+
+static jet jet_mul(jet a, jet b)
+{
+    jet r;
+    r.d[0] = a.d[0] * b.d[0];
+    r.d[1] = a.d[1] * b.d[0] + a.d[0] * b.d[1];
+    r.d[2] = a.d[2] * b.d[0] + 2.0 * a.d[1] * b.d[1] + a.d[0] * b.d[2];
+    r.d[3] = a.d[3] * b.d[0] + 3.0 * a.d[2] * b.d[1] + 3.0 * a.d[1] * b.d[2] + a.d[0] * b.d[3];
+    return r;
+}
+
+/* f(g(t)) from f and its first three derivatives at g(t) (Faa di Bruno to order 3). */
+static jet jet_compose(const double f[4], jet g)
+{
+    jet r;
+    const double g1 = g.d[1];
+    r.d[0] = f[0];
+    r.d[1] = f[1] * g1;
+    r.d[2] = f[2] * g1 * g1 + f[1] * g.d[2];
+    r.d[3] = f[3] * g1 * g1 * g1 + 3.0 * f[2] * g1 * g.d[2] + f[1] * g.d[3];
+    return r;
+}
+
+const char *sdre_inverse_status_name(sdre_inverse_status status)
+{
+    switch (status) {
+    case SDRE_INVERSE_OK:
+        return "ok";
+    case SDRE_INVERSE_BEYOND_CAPACITY:
+        return "beyond_capacity";
+    case SDRE_INVERSE_INVALID_INPUT:
+        return "invalid_input";
+    case SDRE_INVERSE_STATUS_COUNT:
+    default:
+        return "unknown";
+    }
+}
+
+void sdre_inverse_config_default(sdre_inverse_config *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    /* Both smoothings act below a piston speed of 10 mm/s (4 % of the paper's 40 mm 1 Hz sine's
+     * 0.25 m/s peak). Friction: reversing F_s changes P_L by 2 F_s/A_p, which draws oil; that
+     * flow keeps Q_L monotone through a turn at acceleration a when
+     * v_s > sqrt(0.77 V_0/(2 beta) F_s a)/A_p (0.77 = max |d sech^2/dz|), 4.9 mm/s at the sine's
+     * 1.58 m/s^2: 10 mm/s leaves a factor 4 in acceleration, and the spool crosses the dead band
+     * once per turn. */
+    cfg->friction_smoothing_speed_m_s = 0.01;
+    /* Dead band: the flow of A_p x 10 mm/s at the default A_p = 0.01 m^2. The crossing takes
+     * 2 Q_w/|dQ_L/dt| = 2 Q_w/(A_p a) = 12.7 ms at that turn, 1.35 valve time constants
+     * 1/(zeta w) = 9.4 ms: the valve can make it without the command reaching its limit. */
+    cfg->deadband_blend_flow_m3_s = 1e-4;
+    cfg->pressure_limit_fraction = 0.95;
+    cfg->command_limit_V = 10.0;
+    cfg->saturation_knee_fraction = 0.9;
+}
+
+static bool in_open_unit_interval(double v) { return isfinite(v) && v > 0.0 && v < 1.0; }
+static bool positive(double v) { return isfinite(v) && v > 0.0; }
+
+sdre_status sdre_inverse_config_check(const sdre_inverse_config *cfg)
+{
+    if (cfg == NULL || !positive(cfg->friction_smoothing_speed_m_s) ||
+        !positive(cfg->deadband_blend_flow_m3_s) ||
+        !in_open_unit_interval(cfg->pressure_limit_fraction) || !positive(cfg->command_limit_V) ||
+        !in_open_unit_interval(cfg->saturation_knee_fraction)) {
+        return SDRE_INVALID_INPUT;
+    }
+    return SDRE_OK;
+}
+
+/* Odd soft limiter: the identity for |x| <= knee, above it knee + L g((|x| - knee)/L) with
+ * g(z) = z/(1 + z^4)^(1/4) and L = limit - knee, so |f| < limit. g = z - z^5/4 + ..., so the
+ * joint is C^4: value and three derivatives match the identity. f[0..3]: f and f', f'', f'''. */
+static bool soft_limit(double x, double knee, double limit, double f[4])
+{
+    const double ax = fabs(x);
+    const double span = limit - knee;
+    double z, g0, g1, g2, g3;
+    if (!(ax > knee)) {
+        f[0] = x;
+        f[1] = 1.0;
+        f[2] = 0.0;
+        f[3] = 0.0;
+        return false;
+    }
+    z = (ax - knee) / span;
+    if (z > LIMITER_FLAT_BEYOND) {
+        g0 = 1.0;
+        g1 = 0.0;
+        g2 = 0.0;
+        g3 = 0.0;
+    } else {
+        const double z2 = z * z;
+        const double q = 1.0 / sqrt(sqrt(1.0 + z2 * z2)); /* (1 + z^4)^(-1/4) */
+        const double q4 = q * q * q * q;
+        const double q5 = q4 * q;
+        const double q9 = q5 * q4;
+        g0 = z * q;
+        g1 = q5;
+        g2 = -5.0 * z2 * z * q9;
+        g3 = (30.0 * z2 * z2 * z2 - 15.0 * z2) * q9 * q4;
+    }
+    f[0] = knee + span * g0;
+    f[1] = g1;
+    f[2] = g2 / span;
+    f[3] = g3 / (span * span);
+    if (x < 0.0) {
+        f[0] = -f[0];
+        f[2] = -f[2];
+    }
+    return true;
+}
+
+/* One half of the blend on t in [0, 1]: slope a at t = 0 falling to b at t = 1 along a
+ * smoothstep, dV/dt = b + (a - b)(1 - H(t)), H = 10 t^3 - 15 t^4 + 6 t^5, so V(0) = 0,
+ * V(1) = (a + b)/2, and the second and third derivatives vanish at both ends. v[0..2]: V and
+ * its first two derivatives in t (ve is needed to order 2). */
+static void blend_half(double t, double a, double b, double v[3])
+{
+    const double t2 = t * t;
+    const double t3 = t2 * t;
+    const double drop = a - b;
+    const double h_int = t3 * t * (2.5 - 3.0 * t + t2); /* integral of H from 0 to t */
+    const double h0 = t3 * (10.0 - 15.0 * t + 6.0 * t2);
+    const double h1 = 30.0 * t2 * (1.0 - 2.0 * t + t2);
+    v[0] = b * t + drop * (t - h_int);
+    v[1] = b + drop * (1.0 - h0);
+    v[2] = -drop * h1;
+}
+
+/* The spool position for opening o = Q_L / sqrt(P_s - |P_L|) (m^3/(s Pa^0.5)): eq. (11)
+ * inverted outside the blend [-o_n, o_p], two halves inside that meet at ve = 0 (zero flow, the
+ * centred spool) with a common slope s0 and zero curvature. Each half's slope falls from s0 to
+ * the branch's 1/k, so ve is monotone in o, steepest at zero flow, and joins the branch with
+ * its value and three derivatives (C^3). On the positive side the half's end o_p must reach
+ * the branch value: (s0 + 1/k_qp) o_p / 2 = v_ep + o_p / k_qp, i.e. o_p = 2 v_ep / (s0 - 1/k_qp)
+ * (likewise o_n with |v_en| and k_qn); s0 is the root of o_p + o_n = 2 o_w, a quadratic.
+ * f[0..2]: ve and its derivatives in o; f[3] = 0 (ve is carried to order 2 only). */
+static bool deadband_blend(const sdre_model_params *p, double o_w, double o, double f[4])
+{
+    const double e_p = p->deadband_pos_V;
+    const double e_n = -p->deadband_neg_V;
+    const double g_p = 1.0 / p->flow_gain_pos;
+    const double g_n = 1.0 / p->flow_gain_neg;
+    /* e_p/(s - g_p) + e_n/(s - g_n) = o_w: its larger root, s0 > max(g_p, g_n) */
+    const double qb = o_w * (g_p + g_n) + e_p + e_n;
+    const double qc = o_w * g_p * g_n + e_p * g_n + e_n * g_p;
+    const double s0 = (qb + sqrt(fmax(qb * qb - 4.0 * o_w * qc, 0.0))) / (2.0 * o_w);
+    const double o_p = 2.0 * e_p / (s0 - g_p);
+    const double o_n = 2.0 * e_n / (s0 - g_n);
+    double v[3];
+    f[3] = 0.0;
+    if (o >= o_p) {
+        f[0] = p->deadband_pos_V + o * g_p;
+        f[1] = g_p;
+        f[2] = 0.0;
+        return false;
+    }
+    if (o <= -o_n) {
+        f[0] = p->deadband_neg_V + o * g_n;
+        f[1] = g_n;
+        f[2] = 0.0;
+        return false;
+    }
+    if (o >= 0.0) {
+        blend_half(o / o_p, s0 * o_p, g_p * o_p, v);
+        f[0] = v[0];
+        f[1] = v[1] / o_p;
+        f[2] = v[2] / (o_p * o_p);
+    } else {
+        /* mirror image: ve(o) = -V(-o/o_n) */
+        blend_half(-o / o_n, s0 * o_n, g_n * o_n, v);
+        f[0] = -v[0];
+        f[1] = v[1] / o_n;
+        f[2] = -v[2] / (o_n * o_n);
+    }
+    return true;
+}
+
+/* Sign of the first nonzero order of a jet: the side |P_L| is on (or about to be on). */
+static double jet_sign(jet a)
+{
+    int k;
+    for (k = 0; k < 4; ++k) {
+        if (a.d[k] > 0.0) {
+            return 1.0;
+        }
+        if (a.d[k] < 0.0) {
+            return -1.0;
+        }
+    }
+    return 0.0;
+}
+
+static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
+                        sdre_inverse_output *out)
+{
+    memset(out, 0, sizeof(*out));
+    out->state[SDRE_X_Y] = isfinite(y0) ? y0 : 0.0;
+    if (params_ok) {
+        const double centre = -p->spool_bias_V / p->valve_input_gain;
+        out->command_V = isfinite(centre) ? centre : 0.0;
+    }
+}
+
+sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
+                                         const sdre_inverse_config *cfg,
+                                         const sdre_flat_reference *ref,
+                                         sdre_inverse_output *out)
+{
+    sdre_inverse_config defaults;
+    const double *y;
+    double f[4], fs, w, spool_limit, ve0, u_raw, u;
+    const jet unit = {{1.0, 0.0, 0.0, 0.0}}; /* the constant 1 */
+    jet z, fric, pl_raw, pl, q, abs_pl, root, inv_root, open, ve_raw, ve_dev, ve;
+    bool params_ok, limited_p, limited_ve, limited_u, blend;
+    int k;
+
+    if (out == NULL) {
+        return SDRE_INVERSE_INVALID_INPUT;
+    }
+    params_ok = sdre_model_params_check(p) == SDRE_OK;
+    if (cfg == NULL) {
+        sdre_inverse_config_default(&defaults);
+        cfg = &defaults;
+    }
+    if (ref == NULL) {
+        rest_output(p, params_ok, 0.0, out);
+        return SDRE_INVERSE_INVALID_INPUT;
+    }
+    y = ref->y;
+    for (k = 0; k <= SDRE_FLAT_ORDER; ++k) {
+        if (!isfinite(y[k])) {
+            rest_output(p, params_ok, y[0], out);
+            return SDRE_INVERSE_INVALID_INPUT;
+        }
+    }
+    if (!params_ok || sdre_inverse_config_check(cfg) != SDRE_OK) {
+        rest_output(p, params_ok, y[0], out);
+        return SDRE_INVERSE_INVALID_INPUT;
+    }
+
+    /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s), to order 3 (uses y^(5)). */
+    fs = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
+    for (k = 0; k < 4; ++k) {
+        z.d[k] = y[k + 1] / cfg->friction_smoothing_speed_m_s;
+    }
+    {
+        const double t = tanh(z.d[0]);
+        const double sech2 = 1.0 - t * t;
+        f[0] = t;
+        f[1] = sech2;
+        f[2] = -2.0 * t * sech2;
+        f[3] = (6.0 * t * t - 2.0) * sech2;
+    }
+    fric = jet_compose(f, z);
+    for (k = 0; k < 4; ++k) {
+        pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
+                       fs * fric.d[k]) /
+                      p->piston_area_m2;
+    }
+    {
+        const double limit = cfg->pressure_limit_fraction * p->supply_pressure_Pa;
+        limited_p = soft_limit(pl_raw.d[0], cfg->saturation_knee_fraction * limit, limit, f);
+    }
+    pl = jet_compose(f, pl_raw);
+
+    /* (9): Q_L = A_p y' + V_0/(2 beta) P_L', orders 0..2. */
+    {
+        const double compliance = p->chamber_volume_m3 / (2.0 * p->bulk_modulus_Pa);
+        for (k = 0; k < 3; ++k) {
+            q.d[k] = p->piston_area_m2 * y[k + 1] + compliance * pl.d[k + 1];
+        }
+        q.d[3] = 0.0;
+    }
+
+    /* (10): opening = Q_L / sqrt(P_s - |P_L|); the limiter keeps the radicand >= 5 % of P_s
+     * (default), so the root is real and bounded away from 0. */
+    {
+        const double s = jet_sign(pl);
+        for (k = 0; k < 4; ++k) {
+            abs_pl.d[k] = s * pl.d[k];
+        }
+        abs_pl.d[3] = 0.0;
+    }
+    {
+        /* radicand P_s - |P_L| with its derivatives, then its square root */
+        const jet radicand = jet_scaled_sum(-1.0, abs_pl, p->supply_pressure_Pa, unit);
+        const double r = sqrt(radicand.d[0]);
+        f[0] = r;
+        f[1] = 0.5 / r;
+        f[2] = -0.25 / (r * radicand.d[0]);
+        f[3] = 0.0; /* order 3 is not carried past Q_L */
+        root = jet_compose(f, radicand);
+    }
+    {
+        const double r = root.d[0];
+        f[0] = 1.0 / r;
+        f[1] = -1.0 / (r * r);
+        f[2] = 2.0 / (r * r * r);
+        f[3] = 0.0;
+        inv_root = jet_compose(f, root);
+    }
+    open = jet_mul(q, inv_root);
+
+    /* (11) inverted, with the dead-band blend of width Q_w at zero load. */
+    blend = deadband_blend(p, cfg->deadband_blend_flow_m3_s / sqrt(p->supply_pressure_Pa),
+                           open.d[0], f);
+    ve_raw = jet_compose(f, open);
+
+    /* The spool's range about its bias: v_e0 +/- k_e u_max. */
+    ve0 = p->spool_bias_V;
+    spool_limit = p->valve_input_gain * cfg->command_limit_V;
+    ve_dev = ve_raw;
+    ve_dev.d[0] -= ve0;
+    limited_ve = soft_limit(ve_dev.d[0], cfg->saturation_knee_fraction * spool_limit,
+                            spool_limit, f);
+    ve = jet_compose(f, ve_dev);
+    ve.d[0] += ve0;
+
+    /* (12) inverted: k_e u = ve''/w^2 + (2 zeta/w) ve' + ve - v_e0. */
+    w = p->valve_natural_freq_rad_s;
+    u_raw = (ve.d[2] / (w * w) + 2.0 * p->valve_damping / w * ve.d[1] + ve.d[0] - ve0) /
+            p->valve_input_gain;
+    limited_u = soft_limit(u_raw, cfg->saturation_knee_fraction * cfg->command_limit_V,
+                           cfg->command_limit_V, f);
+    u = f[0];
+
+    out->state[SDRE_X_YDOT] = y[1];
+    out->state[SDRE_X_Y] = y[0];
+    out->state[SDRE_X_PL] = pl.d[0];
+    out->state[SDRE_X_VEDOT] = ve.d[1];
+    out->state[SDRE_X_VE] = ve.d[0];
+    out->command_V = u;
+    out->load_flow_m3_s = q.d[0];
+    out->in_deadband_blend = blend;
+    out->pressure_limited = limited_p;
+    out->spool_limited = limited_ve;
+    out->command_limited = limited_u;
+
+    /* A finite reference can still overflow an intermediate (y^(5) near DBL_MAX). */
+    {
+        bool finite = isfinite(out->command_V) && isfinite(out->load_flow_m3_s);
+        for (k = 0; k < SDRE_MODEL_N; ++k) {
+            finite = finite && isfinite(out->state[k]);
+        }
+        if (!finite) {
+            rest_output(p, true, y[0], out);
+            out->pressure_limited = true;
+            out->spool_limited = true;
+            out->command_limited = true;
+            return SDRE_INVERSE_BEYOND_CAPACITY;
+        }
+    }
+    return (limited_p || limited_ve || limited_u) ? SDRE_INVERSE_BEYOND_CAPACITY
+                                                  : SDRE_INVERSE_OK;
+}

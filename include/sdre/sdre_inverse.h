@@ -1,0 +1,132 @@
+/**
+ * @file sdre_inverse.h
+ * @brief Flat-output inverse of the controller's model (eq. 13): from the reference y_d and its
+ *        derivatives of order 1..5, the state x_d the model passes through while it follows y_d
+ *        exactly and the valve command u_ff that drives it there.
+ *
+ * The position y is a flat output of (7), (9)-(12): every state and the input are functions of y
+ * and its derivatives (docs/design.md section 1 for the equations and the parameter names):
+ *
+ *     P_L  = (m y'' + sigma y' + F_s tanh(y'/v_s)) / A_p        (7), F_s = F_c + mu N
+ *     Q_L  = A_p y' + V_0/(2 beta) P_L'                          (9)
+ *     o    = Q_L / sqrt(P_s - |P_L|)                             (10), the opening Psi(ve) ve
+ *     ve   = v_ep + o/k_qp (o > 0),  v_en + o/k_qn (o < 0)      (11) inverted
+ *     u    = (ve''/w^2 + (2 zeta/w) ve' + ve - v_e0) / k_e      (12) inverted
+ *
+ * Each quantity is carried with its first three time derivatives (a truncated Taylor "jet"): the
+ * chain needs P_L to order 3 and ve to order 2, which uses y^(5); ve' and ve'' are the exact
+ * derivatives of ve, so x_d = [y', y, P_L, ve', ve] is a trajectory of the model.
+ *
+ * Where the exact inverse does not exist or is not smooth, and what is done there:
+ * - Friction: the model's (F_c + mu N) sgn(ydot) has no derivative at ydot = 0; tanh(ydot/v_s)
+ *   replaces sgn (equal to it within 1e-9 once |ydot| > 10.7 v_s).
+ * - Dead band: at zero flow any ve in [v_en, v_ep] fits and the exact inverse jumps between the
+ *   edges. Over a band of openings around zero flow, 2 Q_w/sqrt(P_s) wide (Q_w, a flow, is the
+ *   blend width: 2 Q_w of flow at zero load), ve runs from the negative branch through ve = 0
+ *   (the centred spool, at zero flow) to the positive branch, steepest at zero flow, with its
+ *   slope falling along a smoothstep to each branch's and value, slope, curvature and third
+ *   derivative matched at the joints: ve, ve' and ve'' are continuous, and ve is monotone in the
+ *   flow, so a flow that dithers around 0 moves the spool a little, never from edge to edge. The
+ *   crossing takes about 2 Q_w / |dQ_L/dt|. Inside the blend the model passes less flow than
+ *   Q_L (none in the band).
+ * - |P_L| >= P_s admits no flow. Above a knee the pressure is compressed smoothly (C^4) toward
+ *   pressure_limit_fraction P_s, which it never reaches.
+ * - The spool is likewise compressed toward v_e0 +/- k_e command_limit_V (the spool's steady
+ *   range over the command range) and the command toward +/- command_limit_V.
+ * - At P_L = 0 the model's sqrt(P_s - |P_L|) has a kink; ve stays continuous there, ve' and so
+ *   u_ff step (27 mV on the paper's 40 mm 1 Hz sine, where P_L changes sign inside the dead-band
+ *   blend); the inverse of a model with a kink cannot be smoother.
+ *
+ * With the defaults, the paper's sine needs |u_ff| up to 4.5 V while cruising and 7.2 V at the
+ * turns, and spends 24 ms of each cycle in the dead-band blend. Cost: one tanh, three sqrt and
+ * about 150 flops per call; no loops but the fixed ones over the jet orders.
+ */
+#ifndef SDRE_INVERSE_H
+#define SDRE_INVERSE_H
+
+#include <stdbool.h>
+#include "sdre_status.h"
+#include "sdre_model.h"
+#include "sdre_trajectory.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Outcome of sdre_inverse_compute(). */
+typedef enum sdre_inverse_status {
+    SDRE_INVERSE_OK = 0,              /**< no limiter acted: x_d, u_ff follow y_d exactly
+                                           (within the friction smoothing and the dead-band
+                                           blend) */
+    SDRE_INVERSE_BEYOND_CAPACITY = 1, /**< the motion needs more pressure, spool travel or
+                                           command than the limits allow (flags in the output);
+                                           x_d and u_ff are the limited, finite values */
+    SDRE_INVERSE_INVALID_INPUT = 2,   /**< NULL, NaN/Inf in the reference, parameters that fail
+                                           sdre_model_params_check() or a configuration that
+                                           fails sdre_inverse_config_check(); the output (when
+                                           not NULL) is the rest state, finite */
+    SDRE_INVERSE_STATUS_COUNT = 3     /**< number of codes (sentinel, not a status) */
+} sdre_inverse_status;
+
+/** @return "ok", "beyond_capacity", "invalid_input"; "unknown" outside the enum. */
+const char *sdre_inverse_status_name(sdre_inverse_status status);
+
+/** Choices of the inverse; sdre_inverse_config_default() gives the values below, the reasons are
+ *  in its source. */
+typedef struct sdre_inverse_config {
+    double friction_smoothing_speed_m_s; /**< v_s of tanh(ydot/v_s) (m/s), > 0; default 0.01 */
+    double deadband_blend_flow_m3_s;     /**< Q_w, flow over which the dead band is crossed
+                                              (m^3/s), > 0; default 1e-4 */
+    double pressure_limit_fraction;      /**< |P_L| stays below this fraction of P_s, in (0, 1);
+                                              default 0.95 */
+    double command_limit_V;              /**< |u_ff| limit, the DAC range (V), > 0; default 10 */
+    double saturation_knee_fraction;     /**< each limiter is the identity up to this fraction of
+                                              its limit, in (0, 1); default 0.9 */
+} sdre_inverse_config;
+
+/** @brief Fill @p cfg with the defaults (documented on each field). */
+void sdre_inverse_config_default(sdre_inverse_config *cfg);
+
+/**
+ * @brief Check a configuration: every field finite and in its range (see the fields).
+ * @return SDRE_OK, or SDRE_INVALID_INPUT (also for NULL).
+ */
+sdre_status sdre_inverse_config_check(const sdre_inverse_config *cfg);
+
+/** What the model needs to follow the reference. */
+typedef struct sdre_inverse_output {
+    double state[SDRE_MODEL_N]; /**< x_d = [ydot_d (m/s), y_d (m), P_L_d (Pa), vedot_d (V/s),
+                                     ve_d (V)], indices SDRE_X_YDOT .. SDRE_X_VE */
+    double command_V;           /**< u_ff (V) */
+    double load_flow_m3_s;      /**< Q_L the motion asks of the valve (m^3/s) */
+    bool in_deadband_blend;     /**< the opening is inside the dead-band blend */
+    bool pressure_limited;      /**< |P_L| was compressed (the motion needs more than the knee) */
+    bool spool_limited;         /**< ve was compressed toward the spool range */
+    bool command_limited;       /**< u_ff was compressed toward command_limit_V */
+} sdre_inverse_output;
+
+/**
+ * @brief The flat-output inverse of the model with parameters @p p at reference @p ref.
+ * @param p   the controller's model parameters (the same the gain uses).
+ * @param cfg choices of the inverse; NULL means sdre_inverse_config_default().
+ * @param ref y_d and its derivatives of order 0..5 (sdre_trajectory.h).
+ * @param out written on every status when not NULL, always finite (unlike the gain functions,
+ *            which leave their output untouched on failure: here the caller gets a defined
+ *            command it may send, never a stale or non-finite one).
+ * @return SDRE_INVERSE_OK; SDRE_INVERSE_BEYOND_CAPACITY when a limiter acted or an
+ *         intermediate overflowed (then out is the rest state at y_d, all flags set);
+ *         SDRE_INVERSE_INVALID_INPUT for NULL @p p, @p ref or @p out, a non-finite reference,
+ *         parameters or configuration that fail their checks (out: the rest state: ydot_d,
+ *         P_L_d, vedot_d, ve_d = 0, y_d = y[0] when finite else 0, u_ff = -v_e0/k_e when the
+ *         parameters pass their check else 0; flags clear).
+ */
+sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
+                                         const sdre_inverse_config *cfg,
+                                         const sdre_flat_reference *ref,
+                                         sdre_inverse_output *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SDRE_INVERSE_H */

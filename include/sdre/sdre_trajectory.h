@@ -1,0 +1,152 @@
+/**
+ * @file sdre_trajectory.h
+ * @brief The desired position y_d(t) with its time derivatives of order 0..5, in real time: a sine
+ *        with analytic derivatives, and a uniformly sampled table smoothed with preview.
+ *
+ * A tracking law needs y_d and enough derivatives to invert the fifth-order model (eq. 13):
+ * sdre_inverse.h turns the six values into a consistent state and a feed-forward command.
+ *
+ * The table smoother. The table is known in advance, so the value at t may use samples after t.
+ * Its output is one smooth function Y(t) = (w_h * L)(t), the convolution of L, the piecewise
+ * linear interpolant of the samples (held constant before the first and after the last sample),
+ * with a kernel w_h of compact support [-h, h]. Every derivative returned is the exact
+ * derivative of that Y, so y[k+1] is the time derivative of y[k]. Written through the kinks of L
+ * (slope change kappa_j = (y_{j+1} - 2 y_j + y_{j-1})/dt at t_j), only the samples within h of t
+ * enter:
+ *
+ *     Y(t)      = l(t) + sum_j kappa_j S2(t - t_j)       l: the segment of L entering the window
+ *     Y'(t)     = l'   + sum_j kappa_j S1(t - t_j)       S1 = integral of w_h, S2 = of S1
+ *     Y^(k)(t)  = sum_j kappa_j w_h^(k-2)(t - t_j)       k = 2..5
+ *
+ * The kernel: w(s) = C (1 - s^2)^10 (1 - (25/3) s^2) on |s| <= 1, C = 6084351/2097152 (unit
+ * mass), w_h(tau) = w(tau/h)/h. It is even, has vanishing second moment (a fourth-order kernel:
+ * the gain at low frequency is 1 - (omega h)^4/5400) and is C^9, so y^(5) (which uses w''') is
+ * smooth. Exactness: a ramp table gives Y = L exactly, every order; for a parabola L has the
+ * interpolation error a (t - t_i)(t_{i+1} - t) of mean a dt^2/6, so Y is that much above the
+ * parabola and every derivative of order >= 1 is exact; for a cubic term c3 t^3 it adds
+ * c3 dt^2 t/2 on average, so orders >= 2 are exact and value and slope carry that known bias.
+ * "Exact" is up to rounding and the aliasing of the sampled kernel (by Poisson summation, the
+ * spectrum of w^(k-2) at the sampling frequency): for a parabola, y^(3), y^(4), y^(5) come within
+ * 5e-9, 5e-7, 5e-5 of |y''| h^(2-k) at the minimum of SDRE_TRAJECTORY_MIN_HALF_SAMPLES samples
+ * per half-width, and within 1e-11, 1e-10, 3e-9 at 58 (5 Hz on a 200 Hz table).
+ *
+ * Bandwidth B (Hz): the frequency where the kernel's gain is 1/2; h = SDRE_TRAJECTORY_KERNEL_HB/B.
+ * The gain of a sine of frequency f is W(2 pi f) sinc^2(pi f dt) (kernel times linear
+ * interpolation); the sine comes out scaled by it, with no phase lag. White noise of standard
+ * deviation sigma per sample gives y^(k) of expected RMS at most
+ * sigma sqrt(dt) h^-(k + 1/2) ||w^(k)||_2
+ * (Parseval; ||w^(k)||_2 = 1.536, 7.558, 56.88, 512.4, 5170, 56578 for k = 0..5): it grows as
+ * B^(k + 1/2) and is set by B, not by the sample period.
+ *
+ * Cost: one pass over the 2h/dt = 2.88/(B dt) samples of the window, about 110 flops each (some
+ * 20 ns on a desktop x86 core: 2.5 us for a 200 Hz table at 5 Hz, 12 us for 1 kHz), no search.
+ */
+#ifndef SDRE_TRAJECTORY_H
+#define SDRE_TRAJECTORY_H
+
+#include <stddef.h>
+#include <stdbool.h>
+#include "sdre_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SDRE_FLAT_ORDER 5 /**< highest derivative of the reference the model inverse needs */
+
+/** The reference and its derivatives: y[k] = d^k y_d / dt^k in m/s^k (y[0] in m, y[1] in m/s,
+ *  y[2] in m/s^2, y[3] in m/s^3, y[4] in m/s^4, y[5] in m/s^5). */
+typedef struct sdre_flat_reference {
+    double y[SDRE_FLAT_ORDER + 1];
+} sdre_flat_reference;
+
+/** Sine reference: y_d = offset + amplitude sin(2 pi f t). */
+typedef struct sdre_trajectory_sine {
+    double amplitude_m;  /**< (m), any finite value */
+    double frequency_hz; /**< (Hz), >= 0 */
+    double offset_m;     /**< (m) */
+} sdre_trajectory_sine;
+
+/**
+ * @brief The sine and its derivatives of order 0..5 at @p time_s, from one sin and one cos.
+ * @return SDRE_OK; SDRE_INVALID_INPUT for NULL, a non-finite field or time, a negative
+ *         frequency, or a result that overflows; @p out is untouched then.
+ */
+sdre_status sdre_trajectory_sine_eval(const sdre_trajectory_sine *sine, double time_s,
+                                      sdre_flat_reference *out);
+
+/** A position table uniformly sampled in time: time_s[i] = time_s[0] + i sample_period_s. The
+ *  arrays are the caller's and must outlive every smoother that refers to them. The smoother
+ *  reads time_s[0] and the sample period only (sample i is at t_0 + i dt, no search), so the
+ *  table must pass sdre_trajectory_table_check(). */
+typedef struct sdre_trajectory_table {
+    const double *time_s;     /**< sample times (s) */
+    const double *position_m; /**< positions (m) */
+    size_t count;             /**< number of samples, >= 2 */
+    double sample_period_s;   /**< dt (s), > 0 */
+} sdre_trajectory_table;
+
+/** Largest deviation of time_s[i] from time_s[0] + i dt that the check accepts, as a fraction of
+ *  dt (a table written from a rounded time column passes; a missing sample does not). */
+#define SDRE_TRAJECTORY_UNIFORM_TOLERANCE 1e-6
+
+/**
+ * @brief Check a table: non-NULL arrays, count >= 2, dt finite and > 0, every time and position
+ *        finite, times strictly increasing and uniform (|t_i - t_0 - i dt| <= tolerance dt).
+ * @return SDRE_OK, or SDRE_INVALID_INPUT (also for NULL).
+ */
+sdre_status sdre_trajectory_table_check(const sdre_trajectory_table *table);
+
+/** Kernel half-width times bandwidth: h = SDRE_TRAJECTORY_KERNEL_HB / B (s), where the gain of
+ *  w_h is 1/2 at B Hz (computed from the kernel's cosine transform, W(9.05435) = 1/2). */
+#define SDRE_TRAJECTORY_KERNEL_HB 1.441044288797980
+/** Default bandwidth (Hz). It keeps 99.8 % of a 1 Hz sine and 93.8 % of 2.5 Hz, and halves 5 Hz:
+ *  above that the loop cannot follow anyway (the slowest closed-loop pole of the design example
+ *  in docs/design.md section 3 is -51.5 1/s, 8.2 Hz), and what a record holds there is mostly
+ *  its noise floor, which y^(5) would amplify as f^5. */
+#define SDRE_TRAJECTORY_DEFAULT_BANDWIDTH_HZ 5.0
+/** Most samples one evaluation reads (2h/dt + 1); bounds the loop and the cost. */
+#define SDRE_TRAJECTORY_MAX_TAPS 2048u
+/** Fewest samples per kernel half-width (h/dt): below it the sampled kernel aliases visibly in
+ *  y^(5). */
+#define SDRE_TRAJECTORY_MIN_HALF_SAMPLES 16.0
+
+/** A table smoother: the table and the kernel scale derived from the bandwidth. Caller-owned;
+ *  filled by sdre_trajectory_smoother_init(). */
+typedef struct sdre_trajectory_smoother {
+    sdre_trajectory_table table; /**< the (checked) table */
+    double bandwidth_hz;         /**< B (Hz) */
+    double half_width_s;         /**< h = SDRE_TRAJECTORY_KERNEL_HB / B (s) */
+    double half_width_samples;   /**< h / dt (-) */
+    bool ready;                  /**< set by a successful init */
+} sdre_trajectory_smoother;
+
+/**
+ * @brief Check @p table and set up a smoother of bandwidth @p bandwidth_hz (use
+ *        SDRE_TRAJECTORY_DEFAULT_BANDWIDTH_HZ unless the record says otherwise).
+ * @return SDRE_OK; SDRE_INVALID_INPUT for NULL, a table that fails sdre_trajectory_table_check(),
+ *         a bandwidth not finite or <= 0, a kernel longer than SDRE_TRAJECTORY_MAX_TAPS samples
+ *         (bandwidth below 2 SDRE_TRAJECTORY_KERNEL_HB / ((SDRE_TRAJECTORY_MAX_TAPS - 1) dt)) or
+ *         shorter than SDRE_TRAJECTORY_MIN_HALF_SAMPLES samples per half-width (bandwidth above
+ *         SDRE_TRAJECTORY_KERNEL_HB / (SDRE_TRAJECTORY_MIN_HALF_SAMPLES dt)); @p s is untouched
+ *         then.
+ */
+sdre_status sdre_trajectory_smoother_init(sdre_trajectory_smoother *s,
+                                          const sdre_trajectory_table *table,
+                                          double bandwidth_hz);
+
+/**
+ * @brief The smoothed reference and its derivatives of order 0..5 at @p time_s. Before
+ *        t_0 - h it is the first position with zero derivatives, after t_last + h the last one;
+ *        in between it runs smoothly into and out of the table.
+ * @return SDRE_OK; SDRE_INVALID_INPUT for NULL, a smoother not initialised, or a non-finite time;
+ *         @p out is untouched then.
+ */
+sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, double time_s,
+                                          sdre_flat_reference *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SDRE_TRAJECTORY_H */
