@@ -57,6 +57,9 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     cfg->deadband_compensation = 0.0; /* the paper's law */
     cfg->deadband_blend_V = 0.05;
     cfg->nominal_state[SDRE_X_VE] = 1.0; /* spool open, at rest: a stabilizable state */
+    cfg->mode = SDRE_MODE_PAPER;
+    sdre_inverse_config_default(&cfg->inverse);
+    cfg->feedforward_lead_s = 0.5 * cfg->tick_s;
 }
 
 static bool finite_positive(double v) { return isfinite(v) && v > 0.0; }
@@ -80,7 +83,11 @@ static sdre_status config_check(const sdre_controller_config *cfg)
         cfg->plausibility_speed_m_s < 0.0 || !isfinite(cfg->plausibility_ratio) ||
         cfg->plausibility_ratio < 0.0 || cfg->plausibility_ratio >= 1.0 ||
         !isfinite(cfg->deadband_compensation) || cfg->deadband_compensation < 0.0 ||
-        cfg->deadband_compensation > 1.0 || !finite_positive(cfg->deadband_blend_V)) {
+        cfg->deadband_compensation > 1.0 || !finite_positive(cfg->deadband_blend_V) ||
+        (cfg->mode != SDRE_MODE_PAPER && cfg->mode != SDRE_MODE_TRACKING) ||
+        sdre_inverse_config_check(&cfg->inverse) != SDRE_OK ||
+        !isfinite(cfg->feedforward_lead_s) || cfg->feedforward_lead_s < 0.0 ||
+        cfg->feedforward_lead_s > 10.0 * cfg->tick_s) {
         return SDRE_INVALID_INPUT;
     }
     for (i = 0; i < SDRE_MODEL_N; ++i) {

@@ -114,9 +114,12 @@ static sdre_sil_option_status set_trajectory(sdre_sil_options *o, const char *v,
 static sdre_sil_option_status set_controller(sdre_sil_options *o, const char *v, char *message,
                                              size_t message_len)
 {
-    (void)o;
-    if (strcmp(v, "paper") != 0) {
-        REFUSE("unknown controller '%s' (known: paper)", v);
+    if (strcmp(v, "paper") == 0) {
+        o->sil.controller.mode = SDRE_MODE_PAPER;
+    } else if (strcmp(v, "tracking") == 0) {
+        o->sil.controller.mode = SDRE_MODE_TRACKING;
+    } else {
+        REFUSE("unknown controller '%s' (known: paper, tracking)", v);
     }
     return SDRE_SIL_OPTION_SET;
 }
@@ -386,8 +389,10 @@ static const sdre_sil_option option_table[] = {
      "CSV 'time_s,position_m' with a header line, linearly\n"
      "interpolated, velocity from the slope",
      set_trajectory},
-    {"controller", SDRE_SIL_ARG_TEXT, "paper", false,
-     "the paper's SDRE controller (only choice)", set_controller},
+    {"controller", SDRE_SIL_ARG_TEXT, "MODE", false,
+     "paper (default): the paper's SDRE law; tracking: model-\n"
+     "inverse reference and feed-forward (docs/tracking.md)",
+     set_controller},
     {"q", SDRE_SIL_ARG_NUMBER, "Q", false, "position weight, >= 0 (default: the controller's)",
      set_q},
     {"r", SDRE_SIL_ARG_NUMBER, "R", false, "input weight, > 0 (default: the controller's)",

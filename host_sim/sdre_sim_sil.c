@@ -9,10 +9,10 @@ static const double two_pi = 6.283185307179586476925286766559;
 void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_t *cursor,
                              sdre_setpoint *sp)
 {
+    memset(sp, 0, sizeof *sp);
     if (!ref->use_trajectory) {
-        const double w = two_pi * ref->sine.frequency_hz;
-        sp->position_m = ref->sine.offset_m + ref->sine.amplitude_m * sin(w * time_s);
-        sp->velocity_m_s = ref->sine.amplitude_m * w * cos(w * time_s);
+        /* The firmware's generator (the same on the board). */
+        sdre_sine_setpoint(&ref->sine, time_s, sp);
         return;
     }
     {

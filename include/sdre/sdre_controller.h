@@ -45,6 +45,7 @@
 #include "sdre_model.h"
 #include "sdre_gain.h"
 #include "sdre_hal.h"
+#include "sdre_inverse.h"
 #include "sdre_estimator.h"
 
 #ifdef __cplusplus
@@ -79,6 +80,14 @@ typedef struct sdre_sensor_cal {
     double max_SI;         /**< sensor range, upper end (SI) */
 } sdre_sensor_cal;
 
+/** The control law of the tick. */
+typedef enum sdre_control_mode {
+    SDRE_MODE_PAPER = 0,   /**< the paper's law: u = -K(x) (x - x_d), x_d = [ydot_d, y_d, 0, 0, 0]
+                                */
+    SDRE_MODE_TRACKING = 1 /**< u = u_ff - K(x) (x - x_d) with x_d and u_ff from the model's
+                                inverse along the reference (sdre_inverse.h, docs/tracking.md) */
+} sdre_control_mode;
+
 /** Controller configuration. sdre_controller_config_default() gives the paper's set-up. */
 typedef struct sdre_controller_config {
     sdre_model_params model;      /**< the controller's model of the plant */
@@ -110,12 +119,22 @@ typedef struct sdre_controller_config {
     double deadband_blend_V;      /**< |u| over which the compensation fades in from 0, so
                                        that it does not chatter around u = 0 (V, > 0) */
     double nominal_state[SDRE_MODEL_N]; /**< state of the initial gain (must be stabilizable) */
+    sdre_control_mode mode;       /**< SDRE_MODE_PAPER (default) or SDRE_MODE_TRACKING */
+    sdre_inverse_config inverse;  /**< tracking: the model inverse's smoothing and limits */
+    double feedforward_lead_s;    /**< tracking: u_ff is the inverse this far ahead of the tick
+                                       (s, >= 0; default half a tick: the DAC holds the command
+                                       for one tick, its mean lies half a tick later) */
 } sdre_controller_config;
 
-/** The reference of one tick: desired position and velocity. */
+/** The reference of one tick: desired position and its time derivatives. The paper's law uses
+ *  position and velocity; the tracking mode all six (0 where a source has no higher ones). */
 typedef struct sdre_setpoint {
-    double position_m;       /**< y_d (m) */
-    double velocity_m_s;     /**< ydot_d (m/s) */
+    double position_m;        /**< y_d (m) */
+    double velocity_m_s;      /**< first derivative (m/s) */
+    double acceleration_m_s2; /**< second (m/s^2) */
+    double jerk_m_s3;         /**< third (m/s^3) */
+    double snap_m_s4;         /**< fourth (m/s^4) */
+    double crackle_m_s5;      /**< fifth (m/s^5) */
 } sdre_setpoint;
 
 /** Sine function generator: y_d = offset + amplitude sin(2 pi f t). */

@@ -69,7 +69,7 @@ static void test_control_law(void **state)
 {
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
-    sdre_setpoint sp = {0.02, 0.0};
+    sdre_setpoint sp = {0.02, 0.0, 0.0, 0.0, 0.0, 0.0};
     static sdre_gain_ws ws;
     double x[5], K[5], u = 0.0;
     size_t i;
@@ -93,7 +93,8 @@ static void test_saturation(void **state)
 {
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
-    sdre_setpoint sp = {-0.15, 0.0}; /* 0.16 m error x sqrt(q/r) = 707 V/m: far beyond the DAC */
+    /* 0.16 m error x sqrt(q/r) = 707 V/m: far beyond the DAC */
+    sdre_setpoint sp = {-0.15, 0.0, 0.0, 0.0, 0.0, 0.0};
     assert_int_equal(f->ctl.saturated_ticks, 0);
     sdre_controller_step(&f->ctl, &f->hal, 0.0, &sp, &rep);
     assert_true(rep.u_unlimited_V < -10.0);
@@ -126,7 +127,7 @@ static void test_gain_hold_in_dead_band(void **state)
 {
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
-    sdre_setpoint sp = {0.0, 0.0};
+    sdre_setpoint sp = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double initial[5];
     memcpy(initial, f->ctl.gain, sizeof initial);
     set_readings(&f->dbl, 0.0, 0.0, 0.2); /* spool inside the dead band from the start */
@@ -160,7 +161,7 @@ static void test_velocity_estimate_of_a_ramp(void **state)
      * continuous filter's ramp response), and its value lags by 2 / w. */
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
-    sdre_setpoint sp = {0.0, 0.0};
+    sdre_setpoint sp = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     const double slope = 0.05; /* m/s */
     const double w = 2.0 * 3.14159265358979323846 * f->cfg.position_filter_hz;
     int k;
@@ -176,7 +177,7 @@ static void test_velocity_estimate_of_a_ramp(void **state)
 static void expect_safe(fixture *f, uint32_t bit, double t)
 {
     sdre_tick_report rep;
-    sdre_setpoint sp = {0.0, 0.0};
+    sdre_setpoint sp = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, t, &sp, &rep), SDRE_TICK_SAFE);
     assert_true((rep.faults & bit) != 0u);
     ASSERT_CLOSE(f->dbl.last_out.valve_V, -0.01 / 0.49, 1e-15, 0.0); /* spool centred */
@@ -220,7 +221,7 @@ static void test_sensor_faults(void **state)
 static void test_system_faults(void **state)
 {
     fixture *f = (fixture *)*state;
-    sdre_setpoint bad = {(double)NAN, 0.0};
+    sdre_setpoint bad = {(double)NAN, 0.0, 0.0, 0.0, 0.0, 0.0};
     /* E-stop: safe command and valve disabled */
     f->dbl.in.estop_pressed = true;
     expect_safe(f, SDRE_FAULT_ESTOP, 0.0);
@@ -321,7 +322,8 @@ static void test_deadband_compensation(void **state)
      * of u, faded in over |u| < blend; c = 0 (the default) is the paper's law. */
     fixture *f = (fixture *)*state;
     sdre_tick_report law, comp;
-    sdre_setpoint sp = {0.0105, 0.0}; /* 0.5 mm beyond the reading: u of about +0.4 V */
+    /* 0.5 mm beyond the reading: u of about +0.4 V */
+    sdre_setpoint sp = {0.0105, 0.0, 0.0, 0.0, 0.0, 0.0};
     sdre_controller ctl2;
     sdre_controller_config cfg = f->cfg;
     assert_true(f->cfg.deadband_compensation == 0.0);
@@ -375,7 +377,7 @@ static void test_report_of_a_safe_tick(void **state)
      * started from; the command in the report is the safe one. */
     fixture *f = (fixture *)*state;
     sdre_tick_report rep;
-    sdre_setpoint sp = {0.015, 0.0};
+    sdre_setpoint sp = {0.015, 0.0, 0.0, 0.0, 0.0, 0.0};
     double last_state[5], last_gain[5];
     run_ticks(f, 5, 0.0, &sp);
     memcpy(last_state, f->ctl.state, sizeof last_state);

@@ -13,7 +13,7 @@ static void test_setpoint_demand(void **state)
 {
     sdre_controller_config cfg;
     sdre_demand d;
-    const sdre_setpoint sp = {0.03, -0.2};
+    const sdre_setpoint sp = {0.03, -0.2, 0.0, 0.0, 0.0, 0.0};
     (void)state;
     sdre_controller_config_default(&cfg);
     memset(&d, 0x5a, sizeof d); /* every field must be written */
