@@ -78,6 +78,11 @@ void sdre_inverse_config_default(sdre_inverse_config *cfg)
      * 2 Q_w/|dQ_L/dt| = 2 Q_w/(A_p a) = 12.7 ms at that turn, 1.35 valve time constants
      * 1/(zeta w) = 9.4 ms: the valve can make it without the command reaching its limit. */
     cfg->deadband_blend_flow_m3_s = 1e-4;
+    /* A fixed width would keep a slow motion (a few mm/s) inside the blend for its whole
+     * stroke, with the spool short of the edge: the dead band's error floor again. Tied to the
+     * flow's rate the crossing lasts about 2 x 10 ms whatever the speed, and the widest width
+     * above is what the paper sine's turn (and faster ones) get. */
+    cfg->deadband_crossing_time_s = 0.01;
     cfg->pressure_limit_fraction = 0.95;
     cfg->command_limit_V = 10.0;
     cfg->saturation_knee_fraction = 0.9;
@@ -89,7 +94,7 @@ static bool positive(double v) { return isfinite(v) && v > 0.0; }
 sdre_status sdre_inverse_config_check(const sdre_inverse_config *cfg)
 {
     if (cfg == NULL || !positive(cfg->friction_smoothing_speed_m_s) ||
-        !positive(cfg->deadband_blend_flow_m3_s) ||
+        !positive(cfg->deadband_blend_flow_m3_s) || !positive(cfg->deadband_crossing_time_s) ||
         !in_open_unit_interval(cfg->pressure_limit_fraction) || !positive(cfg->command_limit_V) ||
         !in_open_unit_interval(cfg->saturation_knee_fraction)) {
         return SDRE_INVALID_INPUT;
@@ -332,9 +337,16 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
     }
     open = jet_mul(q, inv_root);
 
-    /* (11) inverted, with the dead-band blend of width Q_w at zero load. */
-    blend = deadband_blend(p, cfg->deadband_blend_flow_m3_s / sqrt(p->supply_pressure_Pa),
-                           open.d[0], f);
+    /* (11) inverted, with the dead-band blend at zero load, its width tied to the opening's
+     * rate (the width's own rate of change is left out of the derivatives: it matters only
+     * inside the blend, where the crossing is a transition, not a model to follow). */
+    {
+        const double widest = cfg->deadband_blend_flow_m3_s / sqrt(p->supply_pressure_Pa);
+        const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;
+        double width = fabs(open.d[1]) * cfg->deadband_crossing_time_s;
+        width = width < narrowest ? narrowest : (width > widest ? widest : width);
+        blend = deadband_blend(p, width, open.d[0], f);
+    }
     ve_raw = jet_compose(f, open);
 
     /* The spool's range about its bias: v_e0 +/- k_e u_max. */

@@ -19,8 +19,9 @@ set(CMAKE_CXX_FLAGS_INIT "-mcpu=750 -mhard-float")
 # -O2 for Release: the core must fit the board's 64 KiB text budget (tools/footprint); -O3's
 # inlining and unrolling cost about a tenth more text for little speed on the 750. Floating-point
 # results are the same (no contraction, no fast-math at either level).
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
+# (A cache entry: CMake's GNU module appends -O3 to the *_INIT flags.)
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags of the PowerPC core")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags of the PowerPC tests")
 
 # Dynamic glibc from the cross sysroot; -L tells QEMU where the target's ld.so and libc live.
 find_program(SDRE_QEMU_PPC NAMES qemu-ppc qemu-ppc-static)

@@ -75,14 +75,23 @@ const char *sdre_inverse_status_name(sdre_inverse_status status);
  *  in its source. */
 typedef struct sdre_inverse_config {
     double friction_smoothing_speed_m_s; /**< v_s of tanh(ydot/v_s) (m/s), > 0; default 0.01 */
-    double deadband_blend_flow_m3_s;     /**< Q_w, flow over which the dead band is crossed
-                                              (m^3/s), > 0; default 1e-4 */
+    double deadband_blend_flow_m3_s;     /**< Q_w, the widest flow over which the dead band is
+                                              crossed (m^3/s), > 0; default 1e-4 */
+    double deadband_crossing_time_s;     /**< the blend's width follows the flow's rate,
+                                              |dQ_L/dt| times this (s), between
+                                              SDRE_INVERSE_NARROWEST_BLEND Q_w and Q_w: a slow
+                                              motion crosses the dead band as
+                                              quickly as a fast one; > 0; default 0.01 */
     double pressure_limit_fraction;      /**< |P_L| stays below this fraction of P_s, in (0, 1);
                                               default 0.95 */
     double command_limit_V;              /**< |u_ff| limit, the DAC range (V), > 0; default 10 */
     double saturation_knee_fraction;     /**< each limiter is the identity up to this fraction of
                                               its limit, in (0, 1); default 0.9 */
 } sdre_inverse_config;
+
+/** The narrowest dead-band blend, as a fraction of deadband_blend_flow_m3_s: the width of a
+ *  motion at constant flow (no flow rate to tie the width to). */
+#define SDRE_INVERSE_NARROWEST_BLEND 1e-3
 
 /** @brief Fill @p cfg with the defaults (documented on each field). */
 void sdre_inverse_config_default(sdre_inverse_config *cfg);

@@ -252,15 +252,18 @@ static void test_deadband_crossing_static(void **state)
     }
     /* continuous: halving the step halves the largest change of ve (a jump would stay) */
     assert_true(max_step[1] <= 0.51 * max_step[0]);
-    /* The blend spans 2 Q_w of flow, scaled by sqrt((P_s - |P_L|)/P_s) at its edges, where
-     * |P_L| <= (F_s + sigma 0.01 m/s)/A_p (the edges lie below 10 mm/s). */
+    /* At constant speed (no flow rate) the blend is the narrowest: it spans
+     * 2 SDRE_INVERSE_NARROWEST_BLEND Q_w of flow, scaled by sqrt((P_s - |P_L|)/P_s) at its
+     * edges, where |P_L| <= (F_s + sigma 0.01 m/s)/A_p (the edges lie below 10 mm/s). */
     {
         const double fs = p.coulomb_friction_N + p.guide_friction_coeff * p.guide_normal_load_N;
         const double load = (fs + p.viscous_friction_Ns_m * 0.01) / p.piston_area_m2;
-        const double width = 2.0 * c.deadband_blend_flow_m3_s;
+        const double width = 2.0 * SDRE_INVERSE_NARROWEST_BLEND * c.deadband_blend_flow_m3_s;
         assert_true(blend_hi - blend_lo <= width);
+        /* the sampled span misses at most one speed step of flow at each end */
         assert_true(blend_hi - blend_lo >=
-                    width * sqrt((p.supply_pressure_Pa - load) / p.supply_pressure_Pa));
+                    width * sqrt((p.supply_pressure_Pa - load) / p.supply_pressure_Pa) -
+                        2.0 * steps[0] * p.piston_area_m2);
         assert_true(blend_lo < 0.0 && blend_hi > 0.0);
     }
     /* zero flow: the centred spool */
