@@ -60,6 +60,7 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     cfg->mode = SDRE_MODE_PAPER;
     sdre_inverse_config_default(&cfg->inverse);
     cfg->feedforward_lead_s = 0.5 * cfg->tick_s;
+    sdre_adaptation_config_default(&cfg->adaptation);
 }
 
 static bool finite_positive(double v) { return isfinite(v) && v > 0.0; }
@@ -86,6 +87,7 @@ static sdre_status config_check(const sdre_controller_config *cfg)
         cfg->deadband_compensation > 1.0 || !finite_positive(cfg->deadband_blend_V) ||
         (cfg->mode != SDRE_MODE_PAPER && cfg->mode != SDRE_MODE_TRACKING) ||
         sdre_inverse_config_check(&cfg->inverse) != SDRE_OK ||
+        sdre_adaptation_config_check(&cfg->adaptation) != SDRE_OK ||
         !isfinite(cfg->feedforward_lead_s) || cfg->feedforward_lead_s < 0.0 ||
         cfg->feedforward_lead_s > 10.0 * cfg->tick_s) {
         return SDRE_INVALID_INPUT;
@@ -113,6 +115,7 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     sdre_estimator_init(&c->estimator, cfg->position_filter_hz, cfg->spool_filter_hz,
                         cfg->pressure_filter_hz, cfg->tick_s);
     sdre_gain_ws_init(&c->ws);
+    sdre_adaptation_init(&c->adaptation, &cfg->model, cfg->spool_filter_hz, cfg->tick_s);
     st = sdre_gain_hydraulic(&cfg->model, cfg->nominal_state, cfg->q, cfg->r, cfg->method, &c->ws,
                              c->gain);
     if (st != SDRE_OK) {
@@ -203,7 +206,13 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     }
 
     /* Reference. */
-    faults |= sdre_demand_from_setpoint(cfg, sp, x, &demand);
+    if (cfg->mode == SDRE_MODE_TRACKING) {
+        sdre_model_params adapted;
+        sdre_adaptation_apply(&c->adaptation, &cfg->model, &adapted);
+        faults |= sdre_demand_from_setpoint(cfg, &adapted, sp, x, &demand);
+    } else {
+        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, sp, x, &demand);
+    }
 
     /* Law, only while no fault is latched. */
     c->faults_latched |= faults;
@@ -225,8 +234,14 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     }
     if (outcome == SDRE_TICK_SAFE) {
         ++c->fault_ticks;
-    } else if (law.saturated) {
-        ++c->saturated_ticks;
+    } else {
+        if (law.saturated) {
+            ++c->saturated_ticks;
+        }
+        if (cfg->mode == SDRE_MODE_TRACKING) {
+            sdre_adaptation_update(&c->adaptation, &cfg->adaptation, &cfg->model, x, out.valve_V,
+                                   law.saturated, cfg->tick_s);
+        }
     }
 
     if (report != NULL) {

@@ -42,19 +42,19 @@ static void shifted_reference(const sdre_setpoint *sp, double dt, sdre_flat_refe
 }
 
 /* The model inverse along the reference shifted by dt; false when the inverse rejects it. */
-static bool inverse_at(const sdre_controller_config *cfg, const sdre_setpoint *sp, double dt,
-                       sdre_inverse_output *out)
+static bool inverse_at(const sdre_controller_config *cfg, const sdre_model_params *model,
+                       const sdre_setpoint *sp, double dt, sdre_inverse_output *out)
 {
     sdre_flat_reference ref;
     shifted_reference(sp, dt, &ref);
-    return sdre_inverse_compute(&cfg->model, &cfg->inverse, &ref, out) !=
-           SDRE_INVERSE_INVALID_INPUT;
+    return sdre_inverse_compute(model, &cfg->inverse, &ref, out) != SDRE_INVERSE_INVALID_INPUT;
 }
 
 /* Tracking: each entry of x_d is the inverse at the time the estimate of that entry describes,
  * the tick's time less the lag of its filter (an estimate compared with the present reference
  * would read the filter's lag as a tracking error); u_ff is the inverse half a tick ahead. */
-static uint32_t tracking_demand(const sdre_controller_config *cfg, const sdre_setpoint *sp,
+static uint32_t tracking_demand(const sdre_controller_config *cfg,
+                                const sdre_model_params *model, const sdre_setpoint *sp,
                                 sdre_demand *d)
 {
     const double two_pi = 2.0 * SDRE_PI;
@@ -65,20 +65,20 @@ static uint32_t tracking_demand(const sdre_controller_config *cfg, const sdre_se
     const double alpha = 1.0 - exp(-two_pi * cfg->pressure_filter_hz * cfg->tick_s);
     const double pressure_lag_s = (1.0 - alpha) / alpha * cfg->tick_s;
     sdre_inverse_output inv;
-    if (!inverse_at(cfg, sp, cfg->feedforward_lead_s, &inv)) {
+    if (!inverse_at(cfg, model, sp, cfg->feedforward_lead_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->u_ff_V = inv.command_V;
-    if (!inverse_at(cfg, sp, -position_lag_s, &inv)) {
+    if (!inverse_at(cfg, model, sp, -position_lag_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->x_d[SDRE_X_YDOT] = inv.state[SDRE_X_YDOT];
     d->x_d[SDRE_X_Y] = inv.state[SDRE_X_Y];
-    if (!inverse_at(cfg, sp, -pressure_lag_s, &inv)) {
+    if (!inverse_at(cfg, model, sp, -pressure_lag_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->x_d[SDRE_X_PL] = inv.state[SDRE_X_PL];
-    if (!inverse_at(cfg, sp, -spool_lag_s, &inv)) {
+    if (!inverse_at(cfg, model, sp, -spool_lag_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->x_d[SDRE_X_VEDOT] = inv.state[SDRE_X_VEDOT];
@@ -86,7 +86,8 @@ static uint32_t tracking_demand(const sdre_controller_config *cfg, const sdre_se
     return 0u;
 }
 
-uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg, const sdre_setpoint *sp,
+uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
+                                   const sdre_model_params *inverse_model, const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d)
 {
     memset(d->x_d, 0, sizeof d->x_d);
@@ -110,7 +111,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg, const sdre
                             isfinite(sp->snap_m_s4) && isfinite(sp->crackle_m_s5))) {
             return SDRE_FAULT_SETPOINT;
         }
-        fault = tracking_demand(cfg, sp != NULL ? sp : &hold, d);
+        fault = tracking_demand(cfg, inverse_model, sp != NULL ? sp : &hold, d);
         if (fault != 0u || !(isfinite(d->u_ff_V))) {
             memset(d->x_d, 0, sizeof d->x_d);
             d->x_d[SDRE_X_Y] = hold.position_m;

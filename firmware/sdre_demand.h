@@ -23,7 +23,8 @@ typedef struct sdre_demand {
  * @p d is filled in every case.
  * @return 0; SDRE_FAULT_SETPOINT when y_d or ydot_d is not finite or |y_d| > cfg->stroke_limit_m.
  */
-uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg, const sdre_setpoint *sp,
+uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
+                                   const sdre_model_params *inverse_model, const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d);
 
 #ifdef __cplusplus

@@ -15,7 +15,7 @@
  *   Phi = e^{AT} = e^{-wT} [1 + wT, T; -w^2 T, 1 - wT]
  *   Gamma0 = A^-1 (Phi - I) B,  Gamma1 = T Gamma0 - A^-1 (T Phi B - Gamma0)
  * with B = [0; w^2] and A^-1 = [-2/w, -1/w^2; 1, 0]. */
-static void svf_design(sdre_svf *f, double bandwidth_hz, double tick_s)
+void sdre_svf_design(sdre_svf *f, double bandwidth_hz, double tick_s)
 {
     const double w = 2.0 * SDRE_PI * bandwidth_hz;
     const double T = tick_s;
@@ -42,14 +42,14 @@ static void svf_design(sdre_svf *f, double bandwidth_hz, double tick_s)
     f->last_input = 0.0;
 }
 
-static void svf_prime(sdre_svf *f, double input)
+void sdre_svf_prime(sdre_svf *f, double input)
 {
     f->value = input;
     f->rate = 0.0;
     f->last_input = input;
 }
 
-static void svf_update(sdre_svf *f, double input)
+void sdre_svf_update(sdre_svf *f, double input)
 {
     const double slope = (input - f->last_input) * f->inv_tick;
     const double value = f->phi[0] * f->value + f->phi[1] * f->rate +
@@ -67,8 +67,8 @@ void sdre_estimator_init(sdre_estimator *est, double position_filter_hz, double 
     if (est == NULL) {
         return;
     }
-    svf_design(&est->position_filter, position_filter_hz, tick_s);
-    svf_design(&est->spool_filter, spool_filter_hz, tick_s);
+    sdre_svf_design(&est->position_filter, position_filter_hz, tick_s);
+    sdre_svf_design(&est->spool_filter, spool_filter_hz, tick_s);
     est->pressure_alpha = 1.0 - exp(-2.0 * SDRE_PI * pressure_filter_hz * tick_s);
     est->pressure_filtered_Pa = 0.0;
     est->primed = false;
@@ -82,13 +82,13 @@ void sdre_estimator_update(sdre_estimator *est, double position_m, double pressu
         return;
     }
     if (!est->primed) {
-        svf_prime(&est->position_filter, position_m);
-        svf_prime(&est->spool_filter, spool_V);
+        sdre_svf_prime(&est->position_filter, position_m);
+        sdre_svf_prime(&est->spool_filter, spool_V);
         est->pressure_filtered_Pa = pl;
         est->primed = true;
     } else {
-        svf_update(&est->position_filter, position_m);
-        svf_update(&est->spool_filter, spool_V);
+        sdre_svf_update(&est->position_filter, position_m);
+        sdre_svf_update(&est->spool_filter, spool_V);
         est->pressure_filtered_Pa += est->pressure_alpha * (pl - est->pressure_filtered_Pa);
     }
 }

@@ -8,6 +8,7 @@
 #include "sdre_gain.h"
 #include "sdre_trajectory.h"
 #include "sdre_inverse.h"
+#include "sdre_adaptation.h"
 #include "sdre_hal.h"
 #include "sdre_controller.h"
 #endif

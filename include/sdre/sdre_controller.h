@@ -46,6 +46,7 @@
 #include "sdre_gain.h"
 #include "sdre_hal.h"
 #include "sdre_inverse.h"
+#include "sdre_adaptation.h"
 #include "sdre_estimator.h"
 
 #ifdef __cplusplus
@@ -124,6 +125,7 @@ typedef struct sdre_controller_config {
     double feedforward_lead_s;    /**< tracking: u_ff is the inverse this far ahead of the tick
                                        (s, >= 0; default half a tick: the DAC holds the command
                                        for one tick, its mean lies half a tick later) */
+    sdre_adaptation_config adaptation; /**< tracking: flow-gain adaptation of the inverse */
 } sdre_controller_config;
 
 /** The reference of one tick: desired position and its time derivatives. The paper's law uses
@@ -181,6 +183,7 @@ typedef struct sdre_controller {
     double gain[SDRE_MODEL_N];           /**< last valid gain (held by the law) */
     double state[SDRE_MODEL_N];          /**< last good estimated state */
     sdre_gain_ws ws;                     /**< the law's gain workspace */
+    sdre_adaptation adaptation;          /**< tracking: the inverse's flow-gain estimates */
     /* The supervisor's memory. */
     double last_time_s;                  /**< last accepted tick time (s) */
     bool has_time;                       /**< last_time_s holds an accepted time */

@@ -37,6 +37,14 @@ typedef struct sdre_svf {
     double last_input; /**< previous sample */
 } sdre_svf;
 
+/** @brief Design @p f: critically damped, bandwidth @p bandwidth_hz (Hz), period @p tick_s (s);
+ *         value, rate and last input are set to 0. */
+void sdre_svf_design(sdre_svf *f, double bandwidth_hz, double tick_s);
+/** @brief Start @p f at rest on @p input (value = input, rate = 0). */
+void sdre_svf_prime(sdre_svf *f, double input);
+/** @brief One tick: the input ramps linearly from the previous sample to @p input. */
+void sdre_svf_update(sdre_svf *f, double input);
+
 /** Estimator state. Caller-owned (the controller embeds one); treat the fields as read-only. */
 typedef struct sdre_estimator {
     sdre_svf position_filter;    /**< value y (m), rate ydot (m/s) */

@@ -1,0 +1,131 @@
+/* Flow-gain adaptation of the tracking mode (see sdre_adaptation.h). */
+#include "sdre_adaptation.h"
+
+#include <math.h>
+#include <string.h>
+
+void sdre_adaptation_config_default(sdre_adaptation_config *cfg)
+{
+    cfg->enabled = true;
+    cfg->time_constant_s = 1.0;
+    cfg->start_after_s = 0.5;
+    cfg->min_opening_V = 0.3;
+    cfg->min_weight = 0.1;
+    cfg->bound_ratio = 2.0;
+    cfg->min_command_V = 0.2;
+}
+
+static bool finite_positive(double v) { return isfinite(v) && v > 0.0; }
+
+sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg)
+{
+    if (cfg == NULL || !finite_positive(cfg->time_constant_s) || !isfinite(cfg->start_after_s) ||
+        cfg->start_after_s < 0.0 || !finite_positive(cfg->min_opening_V) ||
+        !finite_positive(cfg->min_weight) || !isfinite(cfg->bound_ratio) ||
+        !finite_positive(cfg->min_command_V) ||
+        !(cfg->bound_ratio > 1.0)) {
+        return SDRE_INVALID_INPUT;
+    }
+    return SDRE_OK;
+}
+
+void sdre_adaptation_init(sdre_adaptation *a, const sdre_model_params *model,
+                          double spool_filter_hz, double tick_s)
+{
+    memset(a, 0, sizeof *a);
+    sdre_svf_design(&a->command_filter, spool_filter_hz, tick_s);
+    a->model_valve_gain = model->valve_input_gain;
+    a->valve_gain = a->model_valve_gain;
+    a->model_gain[0] = model->flow_gain_pos;
+    a->model_gain[1] = model->flow_gain_neg;
+    a->flow_gain[0] = a->model_gain[0];
+    a->flow_gain[1] = a->model_gain[1];
+}
+
+void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cfg,
+                            const sdre_model_params *model, const double x[SDRE_MODEL_N],
+                            double command_V, bool saturated, double tick_s)
+{
+    const double ve = x[SDRE_X_VE];
+    const double head = model->supply_pressure_Pa - fabs(x[SDRE_X_PL]);
+    /* Forgetting per tick for the time constant: lambda = exp(-T / tau). */
+    const double lambda = exp(-tick_s / cfg->time_constant_s);
+    const double flow = model->piston_area_m2 * x[SDRE_X_YDOT];
+    double opening;
+    double phi;
+    double weight_needed;
+    int side;
+    if (!cfg->enabled || !isfinite(command_V)) {
+        return;
+    }
+    /* The spool reading of this tick answers the command of the previous one. */
+    if (!a->command_primed) {
+        sdre_svf_prime(&a->command_filter, command_V);
+        a->command_primed = true;
+    } else {
+        sdre_svf_update(&a->command_filter, a->last_command_V);
+    }
+    a->last_command_V = command_V;
+    a->valid_time_s += tick_s;
+    if (a->valid_time_s < cfg->start_after_s || saturated || !(head > 0.0)) {
+        return;
+    }
+    {
+        const double u_f = a->command_filter.value;
+        const double z = x[SDRE_X_VE] +
+                         2.0 * model->valve_damping / model->valve_natural_freq_rad_s *
+                             x[SDRE_X_VEDOT] -
+                         model->spool_bias_V;
+        /* Away from the dead band only: its crossings are where ve'' (left out of z) and the
+         * command's spikes are large. */
+        const bool open = ve > model->deadband_pos_V + cfg->min_opening_V ||
+                          ve < model->deadband_neg_V - cfg->min_opening_V;
+        if (open && fabs(u_f) > cfg->min_command_V && isfinite(z)) {
+            const double weight_needed_u = cfg->min_weight * cfg->min_command_V *
+                                           cfg->min_command_V / tick_s;
+            a->sum_z_u = lambda * a->sum_z_u + z * u_f;
+            a->sum_u_u = lambda * a->sum_u_u + u_f * u_f;
+            ++a->valve_updates;
+            if (a->sum_u_u > weight_needed_u) {
+                const double k = a->sum_z_u / a->sum_u_u;
+                const double lo = a->model_valve_gain / cfg->bound_ratio;
+                const double hi = a->model_valve_gain * cfg->bound_ratio;
+                a->valve_gain = k < lo ? lo : (k > hi ? hi : k);
+            }
+        }
+    }
+    if (ve > model->deadband_pos_V + cfg->min_opening_V) {
+        side = 0;
+        opening = ve - model->deadband_pos_V;
+    } else if (ve < model->deadband_neg_V - cfg->min_opening_V) {
+        side = 1;
+        opening = ve - model->deadband_neg_V;
+    } else {
+        return;
+    }
+    phi = opening * sqrt(head);
+    if (!isfinite(phi) || !isfinite(flow)) {
+        return;
+    }
+    a->sum_q_phi[side] = lambda * a->sum_q_phi[side] + flow * phi;
+    a->sum_phi_phi[side] = lambda * a->sum_phi_phi[side] + phi * phi;
+    ++a->updates[side];
+    /* Enough excitation: min_weight of a second's worth of the smallest usable opening. */
+    weight_needed = cfg->min_weight * (cfg->min_opening_V * cfg->min_opening_V *
+                                       model->supply_pressure_Pa) / tick_s;
+    if (a->sum_phi_phi[side] > weight_needed) {
+        const double k = a->sum_q_phi[side] / a->sum_phi_phi[side];
+        const double lo = a->model_gain[side] / cfg->bound_ratio;
+        const double hi = a->model_gain[side] * cfg->bound_ratio;
+        a->flow_gain[side] = k < lo ? lo : (k > hi ? hi : k);
+    }
+}
+
+void sdre_adaptation_apply(const sdre_adaptation *a, const sdre_model_params *model,
+                           sdre_model_params *out)
+{
+    *out = *model;
+    out->flow_gain_pos = a->flow_gain[0];
+    out->flow_gain_neg = a->flow_gain[1];
+    out->valve_input_gain = a->valve_gain;
+}
