@@ -18,6 +18,7 @@ int main(void)
 {
     unsigned failures = sdre_demo_gain_rows(emit_stdout, NULL);
     failures += sdre_demo_closed_loop(emit_stdout, NULL);
+    failures += sdre_demo_tracking_loop(emit_stdout, NULL);
     puts(failures == 0u ? "RESULT PASS" : "RESULT FAIL");
     return failures == 0u ? 0 : 1;
 }

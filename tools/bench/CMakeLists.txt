@@ -5,7 +5,9 @@ if(NOT SDRE_LAPACKE_FOUND)
   return()
 endif()
 add_executable(sdre-bench ${CMAKE_CURRENT_SOURCE_DIR}/sdre_bench.cpp)
-target_link_libraries(sdre-bench PRIVATE sdre_core sdre_reference sdre_lapack_reference)
+# sdre_host_sim: the simulated rig whose readings the tick-cost section replays.
+target_link_libraries(sdre-bench PRIVATE sdre_core sdre_reference sdre_lapack_reference
+                                         sdre_host_sim)
 target_compile_options(sdre-bench PRIVATE ${SDRE_HOST_CXX_FLAGS})
 target_compile_definitions(sdre-bench PRIVATE
   SDRE_BENCH_DEFAULT_REFERENCE_DIR="${SDRE_REFERENCE_DIR}")

@@ -14,6 +14,16 @@
  * Single thread. Each repetition runs every method once over all states (interleaved, so
  * frequency drift hits all alike); the figure is the median over repetitions of the time per
  * gain. Targets: (c) at least 20x faster than (a); (e) at most 0.7x the time of (b).
+ *
+ * Tick cost: sdre_controller_step() over two periods of the paper's sine (0.04 m, 1 Hz, 2000
+ * ticks) in the paper mode and in the tracking mode, each against the readings the simulated
+ * rig (host_sim, default: noise on, seed 1, 16-bit converters) gave in that mode's closed loop,
+ * recorded once and replayed from memory: the timed loop holds the controller's tick and an
+ * array copy, no plant and no I/O. The replay reproduces the recorded commands bit for bit
+ * (checked), so every tick takes the path it took in the loop. Each repetition times one pass
+ * of each mode from the same initialised controller; the figure is the median over repetitions
+ * of the time per tick. Target: tracking at most 1.5x the paper mode. For information, the
+ * model inverse (sdre_inverse_compute) is timed alone on the same sine.
  * Exit status 0 always (benchmarks do not gate), 2 for a usage error or unreadable data.
  */
 #include <algorithm>
@@ -29,6 +39,7 @@
 #include "sdre.h"
 #include "sdre_reference.h"
 #include "sdre_lapack_reference.hpp"
+#include "sdre_sim_rig.h"
 
 #ifndef SDRE_BENCH_DEFAULT_REFERENCE_DIR
 #error "SDRE_BENCH_DEFAULT_REFERENCE_DIR: the reference data of the build tree (tests/data)"
@@ -155,6 +166,150 @@ double median(std::vector<double> v)
     }
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
+}
+
+// ---- tick cost -----------------------------------------------------------------------------
+
+constexpr size_t kTickCount = 2000;  // two periods of the paper's sine at 1 kHz
+
+// One mode's closed loop on the rig, recorded for the replay.
+struct TickRun {
+    const char *name;
+    sdre_control_mode mode;
+    sdre_controller fresh;                  // initialised, never stepped
+    std::vector<sdre_hal_inputs> readings;  // what the rig's HAL returned, tick by tick
+    std::vector<sdre_hal_status> read_status;
+    std::vector<double> commands_V;         // what the controller wrote in the recorded loop
+    std::vector<double> ns_per_tick;
+    long held = 0, safe = 0;
+    bool replay_exact = true;
+    bool ok = false;
+};
+
+// The rig's backend with every reading and command kept.
+struct RecordingHal {
+    sdre_sim_rig *rig;
+    TickRun *run;
+};
+
+sdre_hal_status record_read(void *ctx, sdre_hal_inputs *in)
+{
+    auto *r = static_cast<RecordingHal *>(ctx);
+    const sdre_hal_status st = sdre_sim_rig_ops()->read_inputs(r->rig, in);
+    r->run->readings.push_back(*in);
+    r->run->read_status.push_back(st);
+    return st;
+}
+
+sdre_hal_status record_write(void *ctx, const sdre_hal_outputs *out)
+{
+    auto *r = static_cast<RecordingHal *>(ctx);
+    r->run->commands_V.push_back(out->valve_V);
+    return sdre_sim_rig_ops()->write_outputs(r->rig, out);
+}
+
+const sdre_hal_ops recording_ops = {record_read, record_write};
+
+// The recorded readings played back from memory; the commands are kept for the check.
+struct ReplayHal {
+    const sdre_hal_inputs *readings;
+    const sdre_hal_status *read_status;
+    double *commands_V;
+    size_t k;  // readings consumed
+    size_t w;  // commands written
+};
+
+sdre_hal_status replay_read(void *ctx, sdre_hal_inputs *in)
+{
+    auto *r = static_cast<ReplayHal *>(ctx);
+    *in = r->readings[r->k];
+    return r->read_status[r->k++];
+}
+
+sdre_hal_status replay_write(void *ctx, const sdre_hal_outputs *out)
+{
+    auto *r = static_cast<ReplayHal *>(ctx);
+    r->commands_V[r->w++] = out->valve_V;
+    return SDRE_HAL_OK;
+}
+
+const sdre_hal_ops replay_ops = {replay_read, replay_write};
+
+// Initialises the controller in run.mode and records its closed loop on the rig.
+bool record_run(TickRun &run, const std::vector<sdre_setpoint> &setpoints)
+{
+    sdre_controller_config cfg;
+    sdre_controller_config_default(&cfg);
+    cfg.mode = run.mode;
+    if (sdre_controller_init(&run.fresh, &cfg) != SDRE_OK) {
+        return false;
+    }
+    sdre_sim_rig_config rig_cfg;
+    sdre_sim_rig_config_default(&rig_cfg);
+    static sdre_sim_rig rig;
+    if (!sdre_sim_rig_init(&rig, &rig_cfg)) {
+        return false;
+    }
+    static sdre_controller c;
+    c = run.fresh;
+    RecordingHal ctx{&rig, &run};
+    const sdre_hal hal{&recording_ops, &ctx};
+    for (size_t k = 0; k < setpoints.size(); ++k) {
+        sdre_tick_report report;
+        const double t = static_cast<double>(k) * cfg.tick_s;
+        const sdre_tick_outcome out = sdre_controller_step(&c, &hal, t, &setpoints[k], &report);
+        run.held += out == SDRE_TICK_HELD_GAIN ? 1 : 0;
+        run.safe += out == SDRE_TICK_SAFE ? 1 : 0;
+        sdre_sim_rig_advance(&rig);
+    }
+    return run.readings.size() == setpoints.size() && run.commands_V.size() == setpoints.size();
+}
+
+// One timed pass over the recorded readings; returns ns per tick.
+double time_pass(TickRun &run, const std::vector<sdre_setpoint> &setpoints, double tick_s)
+{
+    static sdre_controller c;
+    static std::vector<double> commands;
+    commands.assign(setpoints.size(), NAN);
+    c = run.fresh;
+    ReplayHal ctx{run.readings.data(), run.read_status.data(), commands.data(), 0, 0};
+    const sdre_hal hal{&replay_ops, &ctx};
+    sdre_tick_report report;
+    const size_t n = setpoints.size();
+    const auto t0 = Clock::now();
+    for (size_t k = 0; k < n; ++k) {
+        (void)sdre_controller_step(&c, &hal, static_cast<double>(k) * tick_s, &setpoints[k],
+                                   &report);
+    }
+    const auto t1 = Clock::now();
+    run.replay_exact = run.replay_exact && ctx.w == n &&
+                       std::memcmp(commands.data(), run.commands_V.data(), n * sizeof(double)) == 0;
+    return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
+}
+
+// The model inverse alone at the sine's references (the tracking demand calls it per tick).
+double time_inverse(const sdre_controller_config &cfg, const std::vector<sdre_setpoint> &setpoints)
+{
+    std::vector<sdre_flat_reference> refs(setpoints.size());
+    for (size_t k = 0; k < setpoints.size(); ++k) {
+        const sdre_setpoint &sp = setpoints[k];
+        const double d[SDRE_FLAT_ORDER + 1] = {sp.position_m, sp.velocity_m_s,
+                                               sp.acceleration_m_s2, sp.jerk_m_s3, sp.snap_m_s4,
+                                               sp.crackle_m_s5};
+        std::memcpy(refs[k].y, d, sizeof d);
+    }
+    volatile double sink = 0.0;
+    double acc = 0.0;
+    const auto t0 = Clock::now();
+    for (const sdre_flat_reference &ref : refs) {
+        sdre_inverse_output out;
+        (void)sdre_inverse_compute(&cfg.model, &cfg.inverse, &ref, &out);
+        acc += out.command_V;
+    }
+    const auto t1 = Clock::now();
+    sink = sink + acc;
+    return std::chrono::duration<double, std::nano>(t1 - t0).count() /
+           static_cast<double>(refs.size());
 }
 
 int usage(const char *msg)
@@ -292,5 +447,52 @@ int main(int argc, char **argv)
                 t_schur / t_warm);
     std::printf("generic vs dgeev + placement: %.2fx the time (target <= 0.7x): %s\n", ratio,
                 ratio <= 0.7 ? "PASS" : "FAIL");
+
+    // Tick cost of the two modes.
+    const sdre_sine sine = {0.04, 1.0, 0.0};
+    sdre_controller_config cfg;
+    sdre_controller_config_default(&cfg);
+    std::vector<sdre_setpoint> setpoints(kTickCount);
+    for (size_t k = 0; k < kTickCount; ++k) {
+        sdre_sine_setpoint(&sine, static_cast<double>(k) * cfg.tick_s, &setpoints[k]);
+    }
+    static TickRun runs[2];
+    runs[0].name = "paper mode";
+    runs[0].mode = SDRE_MODE_PAPER;
+    runs[1].name = "tracking mode";
+    runs[1].mode = SDRE_MODE_TRACKING;
+    for (TickRun &run : runs) {
+        run.ok = record_run(run, setpoints);
+    }
+    if (!runs[0].ok || !runs[1].ok) {
+        std::printf("tick cost: a controller did not initialise or the rig failed; not timed\n");
+        return 0;
+    }
+    std::vector<double> inverse_ns;
+    for (long rep = 0; rep < repeat; ++rep) {
+        for (TickRun &run : runs) {
+            run.ns_per_tick.push_back(time_pass(run, setpoints, cfg.tick_s));
+        }
+        inverse_ns.push_back(time_inverse(cfg, setpoints));
+    }
+    std::printf("tick cost: sdre_controller_step over the paper sine (0.04 m, 1 Hz), %zu ticks "
+                "replayed from the rig's readings, %ld repetitions\n",
+                kTickCount, repeat);
+    std::printf("%-40s %14s %9s %9s %13s\n", "mode", "median ns/tick", "held", "safe",
+                "replay exact");
+    for (TickRun &run : runs) {
+        std::printf("%-40s %14.0f %9ld %9ld %13s\n", run.name, median(run.ns_per_tick), run.held,
+                    run.safe, run.replay_exact ? "yes" : "NO");
+    }
+    const double t_paper = median(runs[0].ns_per_tick);
+    const double t_tracking = median(runs[1].ns_per_tick);
+    const double t_inverse = median(inverse_ns);
+    const double tick_ratio = t_tracking / t_paper;
+    std::printf("model inverse alone (sdre_inverse_compute): %.0f ns per call; the tracking "
+                "tick costs %.0f ns more than the paper tick (information)\n",
+                t_inverse, t_tracking - t_paper);
+    std::printf("tracking tick vs paper tick: %.2fx the time (target <= 1.5x): %s\n",
+                tick_ratio, tick_ratio <= 1.5 && runs[0].replay_exact && runs[1].replay_exact
+                                ? "PASS" : "FAIL");
     return 0;
 }

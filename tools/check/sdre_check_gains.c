@@ -15,9 +15,10 @@
  *       e of each target gain against the host's at most MAX_E.
  *   sdre-check-gains demo HOST.txt TARGET.txt MAX_E MAX_POSITION_M MAX_COMMAND_V
  *       two outputs of the target demo (firmware/ports/cortex_m7/target_demo.c): gain lines
- *       as above (IEEE bit patterns), the closed-loop trace (same outcome every printed tick,
- *       |y_target - y_host| <= MAX_POSITION_M, |u_target - u_host| <= MAX_COMMAND_V), and the
- *       target's "RESULT PASS".
+ *       as above (IEEE bit patterns), the closed-loop traces of the paper law ("tick" lines) and
+ *       of the tracking mode ("track" lines), each with the same bounds (same outcome every
+ *       printed tick, |y_target - y_host| <= MAX_POSITION_M, |u_target - u_host| <=
+ *       MAX_COMMAND_V), and the target's "RESULT PASS".
  * Exit status: 0 within the bounds, 1 outside them (or a NaN), 2 usage or unreadable input.
  */
 #include <math.h>
@@ -274,17 +275,22 @@ typedef struct demo_tick {
     double u_V;
 } demo_tick;
 
+/* The two closed-loop traces: the paper law and the tracking mode. */
+enum { DEMO_TRACES = 2, DEMO_SUMMARIES = 6 };
+static const char *const k_trace_keys[DEMO_TRACES] = {"tick", "track"};
+static const char *const k_trace_names[DEMO_TRACES] = {"closed loop", "tracking loop"};
+
 typedef struct demo_output {
     size_t gain_count;
-    size_t tick_count;
+    size_t tick_count[DEMO_TRACES];
     bool result_pass;
-    char summaries[4][256]; /* loop_init, gain_summary, loop_summary, RESULT */
+    char summaries[DEMO_SUMMARIES][256];
 } demo_output;
 
-static demo_tick g_ticks_host[MAX_TICKS];
-static demo_tick g_ticks_target[MAX_TICKS];
-static const char *const k_summary_keys[4] = {"loop_init", "gain_summary", "loop_summary",
-                                              "RESULT"};
+static demo_tick g_ticks_host[DEMO_TRACES][MAX_TICKS];
+static demo_tick g_ticks_target[DEMO_TRACES][MAX_TICKS];
+static const char *const k_summary_keys[DEMO_SUMMARIES] = {
+    "loop_init", "gain_summary", "loop_summary", "track_init", "track_summary", "RESULT"};
 
 /* "0x" and 16 hex digits: the IEEE bit pattern of a double. */
 static bool parse_bits(const char *text, double *value)
@@ -332,8 +338,8 @@ static void copy_truncated(char *dst, size_t size, const char *src)
     dst[len] = '\0';
 }
 
-static int read_demo(const char *path, sdre_reference_output *gains, demo_tick *ticks,
-                     demo_output *out)
+static int read_demo(const char *path, sdre_reference_output *gains,
+                     demo_tick ticks[DEMO_TRACES][MAX_TICKS], demo_output *out)
 {
     static char line[SDRE_CSV_LINE_MAX];
     char *fields[SDRE_CSV_MAX_FIELDS];
@@ -348,10 +354,14 @@ static int read_demo(const char *path, sdre_reference_output *gains, demo_tick *
     while (sdre_csv_read_line(f, line, sizeof line) == SDRE_CSV_LINE_OK) {
         size_t n;
         size_t k;
+        size_t trace = DEMO_TRACES;
         bool bad = false;
         ++line_no;
         copy_truncated(whole, sizeof whole, line);
         n = sdre_csv_split(line, fields, SDRE_CSV_MAX_FIELDS);
+        for (k = 0u; k < DEMO_TRACES; ++k) {
+            trace = strcmp(fields[0], k_trace_keys[k]) == 0 ? k : trace;
+        }
         if (strcmp(fields[0], "gain") == 0) {
             sdre_reference_output *g = &gains[out->gain_count];
             bad = out->gain_count >= MAX_ROWS || n < 3u + SDRE_REFERENCE_N ||
@@ -366,17 +376,19 @@ static int read_demo(const char *path, sdre_reference_output *gains, demo_tick *
                 }
                 ++out->gain_count;
             }
-        } else if (strcmp(fields[0], "tick") == 0) {
-            demo_tick *t = &ticks[out->tick_count];
+        } else if (trace < DEMO_TRACES) {
+            /* the index stays inside the array; a trace longer than it is rejected here */
+            demo_tick *t = &ticks[trace][out->tick_count[trace] % MAX_TICKS];
             double position_m = 0.0;
-            bad = out->tick_count >= MAX_TICKS || n < 6u || !parse_unsigned(fields[1], &t->tick) ||
+            bad = out->tick_count[trace] >= MAX_TICKS || n < 6u ||
+                  !parse_unsigned(fields[1], &t->tick) ||
                   !parse_unsigned(fields[2], &t->outcome) || !parse_bits(fields[3], &position_m) ||
                   !parse_bits(fields[4], &t->y_m) || !parse_bits(fields[5], &t->u_V);
             if (!bad) {
-                ++out->tick_count;
+                ++out->tick_count[trace];
             }
         } else {
-            for (k = 0u; k < 4u; ++k) {
+            for (k = 0u; k < DEMO_SUMMARIES; ++k) {
                 if (strncmp(fields[0], k_summary_keys[k], strlen(k_summary_keys[k])) == 0) {
                     copy_truncated(out->summaries[k], sizeof out->summaries[k], whole);
                 }
@@ -394,15 +406,47 @@ static int read_demo(const char *path, sdre_reference_output *gains, demo_tick *
     return 1;
 }
 
+/* One closed-loop trace of the target against the host's; returns the number of failures. */
+static size_t compare_traces(const char *name, const demo_tick *host, size_t host_count,
+                             const demo_tick *target, size_t target_count, double max_position_m,
+                             double max_command_V)
+{
+    size_t failures = 0u;
+    size_t outcome_differences = 0u;
+    double dy = 0.0;
+    double du = 0.0;
+    size_t i;
+    if (host_count != target_count || host_count == 0u) {
+        printf("FAIL: %s: %lu trace lines on the target, %lu on the host\n", name,
+               (unsigned long)target_count, (unsigned long)host_count);
+        ++failures;
+    }
+    for (i = 0u; i < host_count && i < target_count; ++i) {
+        const demo_tick *h = &host[i];
+        const demo_tick *t = &target[i];
+        const double ey = fabs(t->y_m - h->y_m);
+        const double eu = fabs(t->u_V - h->u_V);
+        outcome_differences += (h->tick != t->tick || h->outcome != t->outcome) ? 1u : 0u;
+        dy = (ey <= dy) ? dy : ey; /* a NaN replaces the largest and then fails the bound */
+        du = (eu <= du) ? du : eu;
+    }
+    printf("%s: %lu trace points, outcome differences %lu, max |dy| %.3e m (bound "
+           "%.1e), max |du| %.3e V (bound %.1e)\n",
+           name, (unsigned long)host_count, (unsigned long)outcome_differences, dy,
+           max_position_m, du, max_command_V);
+    if (outcome_differences > 0u || !(dy <= max_position_m) || !(du <= max_command_V)) {
+        printf("FAIL: %s differs from the host beyond the bounds\n", name);
+        ++failures;
+    }
+    return failures;
+}
+
 static int check_demo(const char *host_path, const char *target_path, double max_e,
                       double max_position_m, double max_command_V)
 {
     demo_output host;
     demo_output target;
     size_t failures;
-    size_t outcome_differences = 0u;
-    double dy = 0.0;
-    double du = 0.0;
     size_t i;
     if (!read_demo(host_path, g_first, g_ticks_host, &host) ||
         !read_demo(target_path, g_second, g_ticks_target, &target)) {
@@ -410,29 +454,12 @@ static int check_demo(const char *host_path, const char *target_path, double max
     }
     failures = compare_gain_sets(g_first, host.gain_count, g_second, target.gain_count, max_e,
                                  "target vs host gains at the reference states");
-    if (host.tick_count != target.tick_count || host.tick_count == 0u) {
-        printf("FAIL: closed loop: %lu trace lines on the target, %lu on the host\n",
-               (unsigned long)target.tick_count, (unsigned long)host.tick_count);
-        ++failures;
+    for (i = 0u; i < DEMO_TRACES; ++i) {
+        failures += compare_traces(k_trace_names[i], g_ticks_host[i], host.tick_count[i],
+                                   g_ticks_target[i], target.tick_count[i], max_position_m,
+                                   max_command_V);
     }
-    for (i = 0u; i < host.tick_count && i < target.tick_count; ++i) {
-        const demo_tick *h = &g_ticks_host[i];
-        const demo_tick *t = &g_ticks_target[i];
-        const double ey = fabs(t->y_m - h->y_m);
-        const double eu = fabs(t->u_V - h->u_V);
-        outcome_differences += (h->tick != t->tick || h->outcome != t->outcome) ? 1u : 0u;
-        dy = (ey <= dy) ? dy : ey; /* a NaN replaces the largest and then fails the bound */
-        du = (eu <= du) ? du : eu;
-    }
-    printf("closed loop: %lu trace points, outcome differences %lu, max |dy| %.3e m (bound "
-           "%.1e), max |du| %.3e V (bound %.1e)\n",
-           (unsigned long)host.tick_count, (unsigned long)outcome_differences, dy,
-           max_position_m, du, max_command_V);
-    if (outcome_differences > 0u || !(dy <= max_position_m) || !(du <= max_command_V)) {
-        printf("FAIL: closed loop differs from the host beyond the bounds\n");
-        ++failures;
-    }
-    for (i = 0u; i < 4u; ++i) {
+    for (i = 0u; i < DEMO_SUMMARIES; ++i) {
         printf("  host   %s\n  target %s\n", host.summaries[i][0] ? host.summaries[i] : "(missing)",
                target.summaries[i][0] ? target.summaries[i] : "(missing)");
     }

@@ -31,16 +31,18 @@ int sdre_m7_main(void)
 {
     unsigned gain_failures;
     unsigned loop_failures;
+    unsigned tracking_failures;
 
     sdre_semihost_write0("sdre cortex-m7 image: mps2-an500, double FPU (fpv5-d16)\n");
     gain_failures = sdre_demo_gain_rows(emit_semihost, NULL);
     loop_failures = sdre_demo_closed_loop(emit_semihost, NULL);
+    tracking_failures = sdre_demo_tracking_loop(emit_semihost, NULL);
     sdre_semihost_write0("stack_high_water_bytes=");
     write_unsigned(sdre_m7_stack_high_water());
     sdre_semihost_write0(",stack_reserved_bytes=");
     write_unsigned(sdre_m7_stack_size());
     sdre_semihost_write0("\n");
-    if (gain_failures != 0u || loop_failures != 0u) {
+    if (gain_failures != 0u || loop_failures != 0u || tracking_failures != 0u) {
         sdre_semihost_write0("RESULT FAIL\n");
         return 1;
     }

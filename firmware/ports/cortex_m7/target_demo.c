@@ -1,7 +1,8 @@
 /**
  * @file target_demo.c
- * @brief Gain at the reference states and a closed-loop run on a built-in actuator model
- *        (see target_demo.h). No heap, no printf: text is assembled in fixed buffers.
+ * @brief Gain at the reference states and two closed-loop runs on a built-in actuator model,
+ *        the paper's law and the tracking mode (see target_demo.h). No heap, no printf: text
+ *        is assembled in fixed buffers.
  */
 #include "target_demo.h"
 #include "sdre_reference.h" /* the metric e, shared with the host tests */
@@ -282,11 +283,21 @@ static sdre_controller demo_controller;
 static sdre_controller_config demo_config;
 static demo_plant demo_plant_state;
 
-unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
+/* What distinguishes the two closed-loop runs: the law, the length, the criterion and the
+ * prefixes of their lines. */
+typedef struct demo_loop_spec {
+    sdre_control_mode mode;  /**< the law */
+    unsigned ticks;          /**< length of the run (ticks) */
+    double settle_s;         /**< the error counts from here on (s) */
+    double limit_m;          /**< largest |y - y_d| after settle_s (m) */
+    const char *init_key;    /**< first field of the init line: "loop_init", "track_init" */
+    const char *tick_key;    /**< ... of the trace lines: "tick", "track" */
+    const char *summary_key; /**< ... of the summary line: "loop_summary", "track_summary" */
+} demo_loop_spec;
+
+static unsigned run_loop(const demo_loop_spec *spec, sdre_demo_emit emit, void *ctx)
 {
-    const sdre_sine sine = {0.04, 1.0, 0.0};
-    const double settle_s = 0.25;
-    const double track_limit_m = 0.02;
+    const sdre_sine sine = {SDRE_DEMO_SINE_AMPLITUDE_M, SDRE_DEMO_SINE_FREQUENCY_HZ, 0.0};
     demo_plant *plant = &demo_plant_state;
     sdre_hal hal;
     sdre_tick_report report;
@@ -299,6 +310,7 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
 
     line_reset(&line);
     sdre_controller_config_default(&demo_config);
+    demo_config.mode = spec->mode;
     memset(plant, 0, sizeof *plant);
     sdre_model_params_default(&plant->p);
     plant->cal = &demo_config;
@@ -306,7 +318,8 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
     hal.ctx = plant;
 
     init_status = sdre_controller_init(&demo_controller, &demo_config);
-    line_put(&line, "loop_init,");
+    line_put(&line, spec->init_key);
+    line_put(&line, ",");
     line_put(&line, sdre_status_name(init_status));
     line_emit(&line, emit, ctx);
     if (init_status != SDRE_OK) {
@@ -314,7 +327,7 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
     }
 
     memset(&report, 0, sizeof report);
-    for (k = 0u; k < SDRE_DEMO_TICKS; ++k) {
+    for (k = 0u; k < spec->ticks; ++k) {
         const double t = (double)k * demo_config.tick_s;
         sdre_setpoint sp;
         sdre_tick_outcome outcome;
@@ -323,14 +336,15 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
         if ((unsigned)outcome < 3u) {
             ++counts[outcome];
         }
-        if (t >= settle_s) {
+        if (t >= spec->settle_s) {
             double err = fabs(plant->y_m - sp.position_m);
             if (!(err <= max_error_m)) {
                 max_error_m = err;
             }
         }
         if (k % SDRE_DEMO_PRINT_EVERY == 0u) {
-            line_put(&line, "tick,");
+            line_put(&line, spec->tick_key);
+            line_put(&line, ",");
             line_put_unsigned(&line, k);
             line_put(&line, ",");
             line_put_unsigned(&line, (unsigned long)outcome);
@@ -348,9 +362,10 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
         }
         plant_advance(plant, demo_config.tick_s);
     }
-    failed = (counts[SDRE_TICK_SAFE] != 0u || !(max_error_m <= track_limit_m)) ? 1u : 0u;
-    line_put(&line, "loop_summary,ticks=");
-    line_put_unsigned(&line, SDRE_DEMO_TICKS);
+    failed = (counts[SDRE_TICK_SAFE] != 0u || !(max_error_m <= spec->limit_m)) ? 1u : 0u;
+    line_put(&line, spec->summary_key);
+    line_put(&line, ",ticks=");
+    line_put_unsigned(&line, spec->ticks);
     line_put(&line, ",control=");
     line_put_unsigned(&line, counts[SDRE_TICK_CONTROL]);
     line_put(&line, ",held=");
@@ -361,7 +376,26 @@ unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
     line_put_bits(&line, max_error_m);
     line_put(&line, ",");
     line_put_decimal(&line, max_error_m);
+    if (spec->mode != SDRE_MODE_PAPER) {
+        line_put(&line, ",limit_m=");
+        line_put_decimal(&line, spec->limit_m);
+    }
     line_put(&line, failed ? ",FAIL" : ",ok");
     line_emit(&line, emit, ctx);
     return failed;
+}
+
+unsigned sdre_demo_closed_loop(sdre_demo_emit emit, void *ctx)
+{
+    const demo_loop_spec paper = {SDRE_MODE_PAPER, SDRE_DEMO_TICKS, 0.25, 0.02,
+                                  "loop_init", "tick", "loop_summary"};
+    return run_loop(&paper, emit, ctx);
+}
+
+unsigned sdre_demo_tracking_loop(sdre_demo_emit emit, void *ctx)
+{
+    const demo_loop_spec tracking = {SDRE_MODE_TRACKING, SDRE_DEMO_TRACKING_TICKS,
+                                     SDRE_DEMO_TRACKING_SETTLE_S, SDRE_DEMO_TRACKING_LIMIT_M,
+                                     "track_init", "track", "track_summary"};
+    return run_loop(&tracking, emit, ctx);
 }
