@@ -29,10 +29,12 @@ sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg)
     return SDRE_OK;
 }
 
-void sdre_adaptation_init(sdre_adaptation *a, const sdre_model_params *model,
-                          double spool_filter_hz, double tick_s)
+void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
+                          const sdre_model_params *model, double spool_filter_hz, double tick_s)
 {
     memset(a, 0, sizeof *a);
+    /* Forgetting per tick for the time constant: lambda = exp(-T / tau). */
+    a->forgetting = exp(-tick_s / cfg->time_constant_s);
     sdre_svf_design(&a->command_filter, spool_filter_hz, tick_s);
     a->model_valve_gain = model->valve_input_gain;
     a->valve_gain = a->model_valve_gain;
@@ -48,8 +50,7 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
 {
     const double ve = x[SDRE_X_VE];
     const double head = model->supply_pressure_Pa - fabs(x[SDRE_X_PL]);
-    /* Forgetting per tick for the time constant: lambda = exp(-T / tau). */
-    const double lambda = exp(-tick_s / cfg->time_constant_s);
+    const double lambda = a->forgetting;
     const double flow = model->piston_area_m2 * x[SDRE_X_YDOT];
     double opening;
     double phi;

@@ -115,7 +115,9 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     sdre_estimator_init(&c->estimator, cfg->position_filter_hz, cfg->spool_filter_hz,
                         cfg->pressure_filter_hz, cfg->tick_s);
     sdre_gain_ws_init(&c->ws);
-    sdre_adaptation_init(&c->adaptation, &cfg->model, cfg->spool_filter_hz, cfg->tick_s);
+    sdre_adaptation_init(&c->adaptation, &cfg->adaptation, &cfg->model, cfg->spool_filter_hz,
+                         cfg->tick_s);
+    sdre_demand_lags(cfg, c->estimate_lag_s);
     st = sdre_gain_hydraulic(&cfg->model, cfg->nominal_state, cfg->q, cfg->r, cfg->method, &c->ws,
                              c->gain);
     if (st != SDRE_OK) {
@@ -209,9 +211,9 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     if (cfg->mode == SDRE_MODE_TRACKING) {
         sdre_model_params adapted;
         sdre_adaptation_apply(&c->adaptation, &cfg->model, &adapted);
-        faults |= sdre_demand_from_setpoint(cfg, &adapted, sp, x, &demand);
+        faults |= sdre_demand_from_setpoint(cfg, &adapted, c->estimate_lag_s, sp, x, &demand);
     } else {
-        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, sp, x, &demand);
+        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, c->estimate_lag_s, sp, x, &demand);
     }
 
     /* Law, only while no fault is latched. */

@@ -1,5 +1,6 @@
 /* Reference stage: the setpoint generators and the demand of a tick (see sdre_demand.h). */
 #include "sdre_demand.h"
+#include "sdre_inverse_internal.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -26,6 +27,8 @@ void sdre_sine_setpoint(const sdre_sine *gen, double time_s, sdre_setpoint *sp)
  * quintic the six derivatives define. */
 static void shifted_reference(const sdre_setpoint *sp, double dt, sdre_flat_reference *out)
 {
+    static const double inverse_count[SDRE_FLAT_ORDER + 1] = {1.0, 1.0 / 2.0, 1.0 / 3.0,
+                                                              1.0 / 4.0, 1.0 / 5.0, 1.0 / 6.0};
     const double d[SDRE_FLAT_ORDER + 1] = {sp->position_m, sp->velocity_m_s,
                                            sp->acceleration_m_s2, sp->jerk_m_s3, sp->snap_m_s4,
                                            sp->crackle_m_s5};
@@ -35,7 +38,7 @@ static void shifted_reference(const sdre_setpoint *sp, double dt, sdre_flat_refe
         double acc = 0.0;
         int k;
         for (k = SDRE_FLAT_ORDER - j; k >= 0; --k) {
-            acc = d[j + k] + acc * dt / (double)(k + 1);
+            acc = d[j + k] + acc * dt * inverse_count[k];
         }
         out->y[j] = acc;
     }
@@ -47,47 +50,56 @@ static bool inverse_at(const sdre_controller_config *cfg, const sdre_model_param
 {
     sdre_flat_reference ref;
     shifted_reference(sp, dt, &ref);
-    return sdre_inverse_compute(model, &cfg->inverse, &ref, out) != SDRE_INVERSE_INVALID_INPUT;
+    /* model and cfg->inverse were checked at init; the adapted flow gains stay positive */
+    return sdre_inverse_compute_trusted(model, &cfg->inverse, &ref, out) !=
+           SDRE_INVERSE_INVALID_INPUT;
 }
 
-/* Tracking: each entry of x_d is the inverse at the time the estimate of that entry describes,
- * the tick's time less the lag of its filter (an estimate compared with the present reference
- * would read the filter's lag as a tracking error); u_ff is the inverse half a tick ahead. */
-static uint32_t tracking_demand(const sdre_controller_config *cfg,
-                                const sdre_model_params *model, const sdre_setpoint *sp,
-                                sdre_demand *d)
+void sdre_demand_lags(const sdre_controller_config *cfg, double lag_s[SDRE_DEMAND_LAGS])
 {
     const double two_pi = 2.0 * SDRE_PI;
     /* Critically damped state-variable filters: low-frequency delay 2 / w. */
-    const double position_lag_s = 2.0 / (two_pi * cfg->position_filter_hz);
-    const double spool_lag_s = 2.0 / (two_pi * cfg->spool_filter_hz);
-    /* First-order recursion y += alpha (u - y): delay (1 - alpha) / alpha ticks. */
     const double alpha = 1.0 - exp(-two_pi * cfg->pressure_filter_hz * cfg->tick_s);
-    const double pressure_lag_s = (1.0 - alpha) / alpha * cfg->tick_s;
+    lag_s[SDRE_DEMAND_LAG_POSITION] = 2.0 / (two_pi * cfg->position_filter_hz);
+    lag_s[SDRE_DEMAND_LAG_SPOOL] = 2.0 / (two_pi * cfg->spool_filter_hz);
+    /* First-order recursion y += alpha (u - y): delay (1 - alpha) / alpha ticks. */
+    lag_s[SDRE_DEMAND_LAG_PRESSURE] = (1.0 - alpha) / alpha * cfg->tick_s;
+}
+
+/* Tracking: each entry of x_d is the reference at the time the estimate of that entry describes,
+ * the tick's time less the lag of its filter (an estimate compared with the present reference
+ * would read the filter's lag as a tracking error); u_ff is the inverse half a tick ahead. Two
+ * inverse evaluations a tick: y and ydot are the reference's own, P_L_d is carried from the
+ * spool's time to the pressure's by its derivatives (the lags differ by about a millisecond). */
+static uint32_t tracking_demand(const sdre_controller_config *cfg,
+                                const sdre_model_params *model,
+                                const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
+                                sdre_demand *d)
+{
+    sdre_flat_reference ref;
     sdre_inverse_output inv;
+    double h;
     if (!inverse_at(cfg, model, sp, cfg->feedforward_lead_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->u_ff_V = inv.command_V;
-    if (!inverse_at(cfg, model, sp, -position_lag_s, &inv)) {
-        return SDRE_FAULT_SETPOINT;
-    }
-    d->x_d[SDRE_X_YDOT] = inv.state[SDRE_X_YDOT];
-    d->x_d[SDRE_X_Y] = inv.state[SDRE_X_Y];
-    if (!inverse_at(cfg, model, sp, -pressure_lag_s, &inv)) {
-        return SDRE_FAULT_SETPOINT;
-    }
-    d->x_d[SDRE_X_PL] = inv.state[SDRE_X_PL];
-    if (!inverse_at(cfg, model, sp, -spool_lag_s, &inv)) {
+    shifted_reference(sp, -lag_s[SDRE_DEMAND_LAG_POSITION], &ref);
+    d->x_d[SDRE_X_YDOT] = ref.y[1];
+    d->x_d[SDRE_X_Y] = ref.y[0];
+    if (!inverse_at(cfg, model, sp, -lag_s[SDRE_DEMAND_LAG_SPOOL], &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->x_d[SDRE_X_VEDOT] = inv.state[SDRE_X_VEDOT];
     d->x_d[SDRE_X_VE] = inv.state[SDRE_X_VE];
+    h = lag_s[SDRE_DEMAND_LAG_SPOOL] - lag_s[SDRE_DEMAND_LAG_PRESSURE];
+    d->x_d[SDRE_X_PL] = inv.state[SDRE_X_PL] +
+                        h * (inv.load_pressure_rate[0] + 0.5 * h * inv.load_pressure_rate[1]);
     return 0u;
 }
 
 uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
-                                   const sdre_model_params *inverse_model, const sdre_setpoint *sp,
+                                   const sdre_model_params *inverse_model,
+                                   const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d)
 {
     memset(d->x_d, 0, sizeof d->x_d);
@@ -111,7 +123,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
                             isfinite(sp->snap_m_s4) && isfinite(sp->crackle_m_s5))) {
             return SDRE_FAULT_SETPOINT;
         }
-        fault = tracking_demand(cfg, inverse_model, sp != NULL ? sp : &hold, d);
+        fault = tracking_demand(cfg, inverse_model, lag_s, sp != NULL ? sp : &hold, d);
         if (fault != 0u || !(isfinite(d->u_ff_V))) {
             memset(d->x_d, 0, sizeof d->x_d);
             d->x_d[SDRE_X_Y] = hold.position_m;

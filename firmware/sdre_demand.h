@@ -10,6 +10,10 @@
 extern "C" {
 #endif
 
+/** Lags of the estimates, indices of sdre_demand_lags(). */
+enum { SDRE_DEMAND_LAG_POSITION = 0, SDRE_DEMAND_LAG_PRESSURE = 1, SDRE_DEMAND_LAG_SPOOL = 2,
+       SDRE_DEMAND_LAGS = 3 };
+
 /** The demand of one tick: desired state and feed-forward command. The law applies
  *  u = u_ff_V - K (x - x_d) (sdre_law.h). */
 typedef struct sdre_demand {
@@ -24,8 +28,14 @@ typedef struct sdre_demand {
  * @return 0; SDRE_FAULT_SETPOINT when y_d or ydot_d is not finite or |y_d| > cfg->stroke_limit_m.
  */
 uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
-                                   const sdre_model_params *inverse_model, const sdre_setpoint *sp,
+                                   const sdre_model_params *inverse_model,
+                                   const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d);
+
+/** @brief The estimators' lags (s) the tracking demand compares with, once per configuration:
+ *         the position and spool filters' 2 / w, the pressure recursion's (1 - alpha) / alpha
+ *         ticks. */
+void sdre_demand_lags(const sdre_controller_config *cfg, double lag_s[SDRE_DEMAND_LAGS]);
 
 #ifdef __cplusplus
 }

@@ -237,10 +237,11 @@ static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
     }
 }
 
-sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
-                                         const sdre_inverse_config *cfg,
-                                         const sdre_flat_reference *ref,
-                                         sdre_inverse_output *out)
+/* The inverse; with check false the model and the configuration are taken as valid (the
+ * controller checked both once, at init: sdre_inverse_internal.h). */
+static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_inverse_config *cfg,
+                                   const sdre_flat_reference *ref, sdre_inverse_output *out,
+                                   bool check)
 {
     sdre_inverse_config defaults;
     const double *y;
@@ -253,7 +254,7 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
     if (out == NULL) {
         return SDRE_INVERSE_INVALID_INPUT;
     }
-    params_ok = sdre_model_params_check(p) == SDRE_OK;
+    params_ok = !check || sdre_model_params_check(p) == SDRE_OK;
     if (cfg == NULL) {
         sdre_inverse_config_default(&defaults);
         cfg = &defaults;
@@ -269,7 +270,7 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
             return SDRE_INVERSE_INVALID_INPUT;
         }
     }
-    if (!params_ok || sdre_inverse_config_check(cfg) != SDRE_OK) {
+    if (!params_ok || (check && sdre_inverse_config_check(cfg) != SDRE_OK)) {
         rest_output(p, params_ok, y[0], out);
         return SDRE_INVERSE_INVALID_INPUT;
     }
@@ -370,6 +371,8 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
     out->state[SDRE_X_YDOT] = y[1];
     out->state[SDRE_X_Y] = y[0];
     out->state[SDRE_X_PL] = pl.d[0];
+    out->load_pressure_rate[0] = pl.d[1];
+    out->load_pressure_rate[1] = pl.d[2];
     out->state[SDRE_X_VEDOT] = ve.d[1];
     out->state[SDRE_X_VE] = ve.d[0];
     out->command_V = u;
@@ -395,4 +398,20 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
     }
     return (limited_p || limited_ve || limited_u) ? SDRE_INVERSE_BEYOND_CAPACITY
                                                   : SDRE_INVERSE_OK;
+}
+
+sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
+                                         const sdre_inverse_config *cfg,
+                                         const sdre_flat_reference *ref,
+                                         sdre_inverse_output *out)
+{
+    return inverse(p, cfg, ref, out, true);
+}
+
+sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
+                                                 const sdre_inverse_config *cfg,
+                                                 const sdre_flat_reference *ref,
+                                                 sdre_inverse_output *out)
+{
+    return inverse(p, cfg, ref, out, false);
 }

@@ -62,6 +62,7 @@ typedef struct sdre_adaptation {
     double flow_gain[2];    /**< the estimates in use (m^3/(s V Pa^0.5)) */
     double model_gain[2];   /**< the model's values, the start and the centre of the bounds */
     double valid_time_s;    /**< time of valid ticks so far (s) */
+    double forgetting;      /**< exp(-tick / time constant), per tick (-) */
     uint32_t updates[2];    /**< ticks that updated each side */
 } sdre_adaptation;
 
@@ -72,9 +73,10 @@ void sdre_adaptation_config_default(sdre_adaptation_config *cfg);
 sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg);
 
 /** @brief Start from the model's gains (@p a fully written); @p spool_filter_hz and @p tick_s
- *         design the command filter as the estimator's spool filter. */
-void sdre_adaptation_init(sdre_adaptation *a, const sdre_model_params *model,
-                          double spool_filter_hz, double tick_s);
+ *         design the command filter as the estimator's spool filter; @p cfg->time_constant_s
+ *         sets the forgetting (the updates must then use the same tick). */
+void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
+                          const sdre_model_params *model, double spool_filter_hz, double tick_s);
 
 /**
  * @brief One tick of @p tick_s with the estimated state @p x (SDRE_X_* order, finite), the

@@ -184,6 +184,8 @@ typedef struct sdre_controller {
     double state[SDRE_MODEL_N];          /**< last good estimated state */
     sdre_gain_ws ws;                     /**< the law's gain workspace */
     sdre_adaptation adaptation;          /**< tracking: the inverse's flow-gain estimates */
+    double estimate_lag_s[3];            /**< tracking: lags of the position, pressure and
+                                              spool estimates (s), from the configuration */
     /* The supervisor's memory. */
     double last_time_s;                  /**< last accepted tick time (s) */
     bool has_time;                       /**< last_time_s holds an accepted time */

@@ -107,6 +107,8 @@ typedef struct sdre_inverse_output {
     double state[SDRE_MODEL_N]; /**< x_d = [ydot_d (m/s), y_d (m), P_L_d (Pa), vedot_d (V/s),
                                      ve_d (V)], indices SDRE_X_YDOT .. SDRE_X_VE */
     double command_V;           /**< u_ff (V) */
+    double load_pressure_rate[2]; /**< dP_L_d/dt (Pa/s) and d2P_L_d/dt2 (Pa/s^2): P_L_d a
+                                       short time h away is P_L + h (P' + h P''/2) */
     double load_flow_m3_s;      /**< Q_L the motion asks of the valve (m^3/s) */
     bool in_deadband_blend;     /**< the opening is inside the dead-band blend */
     bool pressure_limited;      /**< |P_L| was compressed (the motion needs more than the knee) */

@@ -46,7 +46,7 @@ static void test_recovers_gains(void **state)
     sdre_model_params_default(&p);
     sdre_adaptation_config_default(&cfg);
     assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_OK);
-    sdre_adaptation_init(&a, &p, 1e6 /* a filter far faster than the swing */, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6 /* a filter far faster than the swing */, TICK_S);
     assert_true(a.flow_gain[0] == p.flow_gain_pos && a.valve_gain == p.valve_input_gain);
     run(&a, &cfg, &p, 0.75 * p.flow_gain_pos, 1.3 * p.flow_gain_neg, 0.8 * p.valve_input_gain,
         3000, false);
@@ -70,31 +70,31 @@ static void test_guards(void **state)
     sdre_model_params_default(&p);
     sdre_adaptation_config_default(&cfg);
     /* start-up: nothing moves during the first start_after_s */
-    sdre_adaptation_init(&a, &p, 1e6, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
     run(&a, &cfg, &p, 0.5 * p.flow_gain_pos, 0.5 * p.flow_gain_neg, p.valve_input_gain,
         (int)(cfg.start_after_s / TICK_S) - 1, false);
     assert_true(a.flow_gain[0] == p.flow_gain_pos && a.updates[0] == 0u);
     /* saturated: frozen */
-    sdre_adaptation_init(&a, &p, 1e6, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
     run(&a, &cfg, &p, 0.5 * p.flow_gain_pos, 0.5 * p.flow_gain_neg, p.valve_input_gain, 3000,
         true);
     assert_true(a.flow_gain[0] == p.flow_gain_pos && a.flow_gain[1] == p.flow_gain_neg);
     assert_true(a.valve_gain == p.valve_input_gain);
     /* inside the dead band (or within min_opening_V of its edge): no update */
-    sdre_adaptation_init(&a, &p, 1e6, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
     a.valid_time_s = 10.0;
     state_on_orifice(&p, 0.5 * p.flow_gain_pos, p.deadband_pos_V + 0.5 * cfg.min_opening_V, 0.0, x);
     sdre_adaptation_update(&a, &cfg, &p, x, 1.0, false, TICK_S);
     assert_int_equal(a.updates[0], 0);
     /* bounds: a valve four times stronger is held at bound_ratio */
-    sdre_adaptation_init(&a, &p, 1e6, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
     run(&a, &cfg, &p, 4.0 * p.flow_gain_pos, 0.2 * p.flow_gain_neg, p.valve_input_gain, 3000,
         false);
     ASSERT_CLOSE(a.flow_gain[0], cfg.bound_ratio * p.flow_gain_pos, 1e-15, 0.0);
     ASSERT_CLOSE(a.flow_gain[1], p.flow_gain_neg / cfg.bound_ratio, 1e-15, 0.0);
     /* disabled: nothing at all */
     cfg.enabled = false;
-    sdre_adaptation_init(&a, &p, 1e6, TICK_S);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
     run(&a, &cfg, &p, 0.5 * p.flow_gain_pos, 0.5 * p.flow_gain_neg, p.valve_input_gain, 3000,
         false);
     assert_true(a.flow_gain[0] == p.flow_gain_pos && a.valid_time_s == 0.0);

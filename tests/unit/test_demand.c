@@ -3,6 +3,8 @@
 #include "test_util.h"
 #include "sdre_demand.h"
 
+static const double k_lags[SDRE_DEMAND_LAGS] = {0.002, 0.001, 0.002};
+
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -17,7 +19,7 @@ static void test_setpoint_demand(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     memset(&d, 0x5a, sizeof d); /* every field must be written */
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), 0u);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), 0u);
     assert_true(d.x_d[SDRE_X_YDOT] == -0.2);
     assert_true(d.x_d[SDRE_X_Y] == 0.03);
     assert_true(d.x_d[SDRE_X_PL] == 0.0 && d.x_d[SDRE_X_VEDOT] == 0.0 && d.x_d[SDRE_X_VE] == 0.0);
@@ -32,7 +34,7 @@ static void test_missing_setpoint_holds_position(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     memset(&d, 0x5a, sizeof d);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, NULL, k_x, &d), 0u);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, NULL, k_x, &d), 0u);
     assert_true(d.x_d[SDRE_X_Y] == k_x[SDRE_X_Y]);
     assert_true(d.x_d[SDRE_X_YDOT] == 0.0 && d.x_d[SDRE_X_PL] == 0.0 &&
                 d.x_d[SDRE_X_VEDOT] == 0.0 && d.x_d[SDRE_X_VE] == 0.0);
@@ -51,25 +53,25 @@ static void test_setpoint_fault(void **state)
     /* the stroke limit is closed: |y_d| = limit is accepted, beyond it is a fault */
     sp.position_m = 0.125;
     sp.velocity_m_s = 0.0;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), 0u);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), 0u);
     sp.position_m = -0.125;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), 0u);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), 0u);
     sp.position_m = nextafter(0.125, 1.0);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
     assert_true(d.x_d[SDRE_X_Y] == sp.position_m); /* filled anyway, for the report */
     sp.position_m = -0.2;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
     sp.position_m = (double)NAN;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
     sp.position_m = 0.0;
     sp.velocity_m_s = (double)INFINITY;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
     sp.velocity_m_s = (double)NAN;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), SDRE_FAULT_SETPOINT);
     /* holding a position beyond the stroke limit is no valid demand either */
     memcpy(x, k_x, sizeof x);
     x[SDRE_X_Y] = 0.15;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, NULL, x, &d), SDRE_FAULT_SETPOINT);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, NULL, x, &d), SDRE_FAULT_SETPOINT);
 }
 
 static void test_sine_generator(void **state)

@@ -1,0 +1,27 @@
+/* The model inverse for callers that validated the model and the configuration themselves
+ * (internal to the core: the controller checks both at init and calls it twice a tick). */
+#ifndef SDRE_INVERSE_INTERNAL_H
+#define SDRE_INVERSE_INTERNAL_H
+
+#include "sdre_inverse.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * @brief sdre_inverse_compute() without the checks of @p p (sdre_model_params_check()) and @p cfg
+ *        (sdre_inverse_config_check()), which the caller guarantees; @p cfg must not be NULL.
+ * @return as sdre_inverse_compute() (a NULL @p out or @p ref, or a non-finite reference, is still
+ *         SDRE_INVERSE_INVALID_INPUT).
+ */
+sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
+                                                 const sdre_inverse_config *cfg,
+                                                 const sdre_flat_reference *ref,
+                                                 sdre_inverse_output *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SDRE_INVERSE_INTERNAL_H */
