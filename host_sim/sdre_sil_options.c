@@ -111,6 +111,18 @@ static sdre_sil_option_status set_trajectory(sdre_sil_options *o, const char *v,
     return SDRE_SIL_OPTION_SET;
 }
 
+static sdre_sil_option_status set_trajectory_bandwidth(sdre_sil_options *o, const char *v,
+                                                       char *message, size_t message_len)
+{
+    /* the range the smoother accepts depends on the file's sample period: sdre_sil_run() */
+    double hz;
+    if (!parse_double(v, &hz) || !(hz > 0.0)) {
+        REFUSE("bad trajectory bandwidth '%s' (HZ > 0)", v);
+    }
+    o->trajectory_bandwidth_hz = hz;
+    return SDRE_SIL_OPTION_SET;
+}
+
 static sdre_sil_option_status set_controller(sdre_sil_options *o, const char *v, char *message,
                                              size_t message_len)
 {
@@ -377,6 +389,9 @@ static sdre_sil_option_status set_version(sdre_sil_options *o, const char *v, ch
 
 #undef REFUSE
 
+#define SIL_STRINGIFY_(x) #x
+#define SIL_STRINGIFY(x) SIL_STRINGIFY_(x) /* a macro's value as text, for the help */
+
 /* The table, in the order of the usage text. */
 static const sdre_sil_option option_table[] = {
     {"scenario", SDRE_SIL_ARG_TEXT, "paper-sine", false,
@@ -386,9 +401,17 @@ static const sdre_sil_option option_table[] = {
     {"duration", SDRE_SIL_ARG_NUMBER, "S", false,
      "simulated time (s); default 5 (at least 5 periods),\nor the file's end", set_duration},
     {"trajectory", SDRE_SIL_ARG_TEXT, "FILE", false,
-     "CSV 'time_s,position_m' with a header line, linearly\n"
-     "interpolated, velocity from the slope",
+     "CSV 'time_s,position_m' with a header line; paper:\n"
+     "linearly interpolated, velocity from the slope;\n"
+     "tracking: uniformly sampled, through the firmware's\n"
+     "smoother (five derivatives); metrics against the\n"
+     "linear interpolation in both",
      set_trajectory},
+    {"trajectory-bandwidth", SDRE_SIL_ARG_NUMBER, "HZ", false,
+     "tracking: the smoother's bandwidth (Hz, default " SIL_STRINGIFY(
+         SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) ";\n"
+     "the file's sample period bounds it)",
+     set_trajectory_bandwidth},
     {"controller", SDRE_SIL_ARG_TEXT, "MODE", false,
      "paper (default): the paper's SDRE law; tracking: model-\n"
      "inverse reference and feed-forward (docs/tracking.md)",
@@ -447,6 +470,7 @@ void sdre_sil_options_default(sdre_sil_options *o)
     o->sil.rig.seed = 1u;
     o->sil.rig.substeps = 10u;
     o->duration_s = (double)NAN;
+    o->trajectory_bandwidth_hz = SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ;
 }
 
 size_t sdre_sil_option_count(void)

@@ -22,6 +22,14 @@ extern "C" {
  *  terminating NUL included; only a longer option value is cut short. */
 #define SDRE_SIL_MESSAGE_MAX (SDRE_SIL_PATH_MAX + 256u)
 
+/** Default bandwidth (Hz) of the smoother a trajectory file passes through in the tracking mode
+ *  (--trajectory-bandwidth). Not the firmware's SDRE_TRAJECTORY_DEFAULT_BANDWIDTH_HZ (5 Hz): on
+ *  ground-motion records band-limited at 4 Hz (tests/sim/make_record.py) the 5 Hz kernel keeps
+ *  88 % of 3 Hz and 72 % of 4 Hz, and the smoothing alone puts the reference 0.6-2.3 mm off the
+ *  table; at 8 Hz it keeps 98 % and 94 % (0.14-0.55 mm off). Higher bandwidths gain little
+ *  more and pass more of a record's noise floor into the derivatives (docs/tracking.md). */
+#define SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ 8.0
+
 /** Everything the options set. Start from sdre_sil_options_default(). */
 typedef struct sdre_sil_options {
     /** Controller, rig and sine reference of the run. The options write q, r, the position
@@ -31,6 +39,9 @@ typedef struct sdre_sil_options {
     sdre_sim_sil_config sil;
     double duration_s;                         /**< simulated time (s); NaN: the default */
     char trajectory_path[SDRE_SIL_PATH_MAX];   /**< "" for the sine */
+    double trajectory_bandwidth_hz;            /**< tracking mode: bandwidth of the trajectory
+                                                    file's smoother (Hz, > 0; default
+                                                    SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) */
     char log_path[SDRE_SIL_PATH_MAX];          /**< per-tick CSV, "" for none */
     char metrics_path[SDRE_SIL_PATH_MAX];      /**< metrics JSON, "" for none */
     bool quiet;                                /**< no table */
@@ -75,7 +86,8 @@ typedef struct sdre_sil_option {
 } sdre_sil_option;
 
 /** @brief The defaults: the paper scenario (sdre_sim_sil_config_paper()), 0.04 m 1 Hz sine,
- *         noise on with seed 1, 10 sub-steps, no files, the table printed. */
+ *         noise on with seed 1, 10 sub-steps, a trajectory smoother of
+ *         SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ, no files, the table printed. */
 void sdre_sil_options_default(sdre_sil_options *o);
 
 /** @brief Number of rows of the table. */

@@ -236,6 +236,12 @@ static sdre_sil_metric text(const char *key, const char *v)
     return m;
 }
 
+/* The --controller word of @p mode. */
+static const char *controller_name(sdre_control_mode mode)
+{
+    return mode == SDRE_MODE_TRACKING ? "tracking" : "paper";
+}
+
 void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_SIL_METRIC_COUNT])
 {
     const sdre_sim_sil_config *cfg = &r->config;
@@ -243,6 +249,7 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     const bool sine = !cfg->reference.use_trajectory;
     size_t n = 0;
     list[n++] = text("scenario", sine ? "paper-sine" : "trajectory");
+    list[n++] = text("controller", controller_name(cfg->controller.mode));
     list[n++] = number("amplitude_m", sine ? cfg->reference.sine.amplitude_m : (double)NAN);
     list[n++] = number("frequency_hz", sine ? cfg->reference.sine.frequency_hz : (double)NAN);
     list[n++] = number("q", cfg->controller.q);
@@ -270,6 +277,7 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     list[n++] = flag("within_bound", sdre_sim_metrics_within_bound(m, cfg->rig.plant.stroke_limit_m));
     list[n++] = count("gain_holds", m->gain_holds);
     list[n++] = count("fault_ticks", m->fault_ticks);
+    list[n++] = count("saturated_ticks", m->saturated_ticks);
     list[n++] = count("faults", m->faults);
     list[n++] = count("ticks", m->ticks);
     list[n++] = flag("completed", r->outcome == SDRE_SIM_SIL_COMPLETED);
@@ -344,8 +352,10 @@ void sdre_sil_table_print(const sdre_sil_options *o, const sdre_sil_result *r,
              cfg->reference.sine.amplitude_m, cfg->reference.sine.frequency_hz, cfg->duration_s);
     }
     emit(print, user,
-         ", noise %s (seed %llu), q = %g, r = %g, position filter %g Hz, %llu sub-steps\n",
-         cfg->rig.noise ? "on" : "off", (unsigned long long)cfg->rig.seed, cfg->controller.q,
+         ", controller %s, noise %s (seed %llu), q = %g, r = %g, position filter %g Hz, "
+         "%llu sub-steps\n",
+         controller_name(cfg->controller.mode), cfg->rig.noise ? "on" : "off",
+         (unsigned long long)cfg->rig.seed, cfg->controller.q,
          cfg->controller.r, cfg->controller.position_filter_hz,
          (unsigned long long)cfg->rig.substeps);
     emit(print, user, "metrics over t >= %g s (%u ticks), error = true y - y_d\n\n",
@@ -364,6 +374,8 @@ void sdre_sil_table_print(const sdre_sil_options *o, const sdre_sil_result *r,
     emit(print, user, "  %-30s %12u\n", "gain holds", (unsigned)m->gain_holds);
     emit(print, user, "  %-30s %12u (latched bits 0x%x)\n", "fault ticks",
          (unsigned)m->fault_ticks, (unsigned)m->faults);
+    emit(print, user, "  %-30s %12u (command at a DAC limit)\n", "saturated ticks",
+         (unsigned)m->saturated_ticks);
     emit(print, user, "\nspeed-up over real time: %.0fx (%.3f s simulated in %.4f s wall",
          r->speed_up, m->sim_seconds, m->wall_seconds);
     if (o->log_path[0] != '\0') {

@@ -112,7 +112,45 @@ static void fan_out(void *user, const sdre_sim_tick *tick)
     }
 }
 
-/* Reference, duration and metrics window of the run; BAD_OPTIONS with a message otherwise. */
+/* Tracking mode: the trajectory reaches the controller through the firmware's smoother (as on a
+ * board), which needs a uniformly sampled table and a bandwidth that the sample period supports;
+ * SETUP_FAILED with the reason otherwise. */
+static sdre_sil_run_status smooth_trajectory(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
+                                             char *message, size_t message_len)
+{
+    const sdre_sim_trajectory *tr = &cfg->reference.trajectory;
+    const double dt = sdre_sim_trajectory_sample_period(tr);
+    size_t i;
+    /* the smoother's own check, repeated here to name the first sample off the grid */
+    for (i = 1; i < tr->count; ++i) {
+        const double on_grid_s = tr->time_s[0] + (double)i * dt;
+        if (!(fabs(tr->time_s[i] - on_grid_s) <= SDRE_TRAJECTORY_UNIFORM_TOLERANCE * dt)) {
+            snprintf(message, message_len,
+                     "%s: not uniformly sampled: sample %zu (from 0) at t = %.9g s, the mean "
+                     "step %.9g s puts it at %.9g s; the tracking mode's smoother needs a "
+                     "uniform table (resample the file)",
+                     o->trajectory_path, i, tr->time_s[i], dt, on_grid_s);
+            return SDRE_SIL_RUN_SETUP_FAILED;
+        }
+    }
+    if (sdre_sim_reference_smooth(&cfg->reference, o->trajectory_bandwidth_hz) != SDRE_OK) {
+        /* sdre_trajectory_smoother_init(): at least SDRE_TRAJECTORY_MIN_HALF_SAMPLES samples per
+         * kernel half-width, at most SDRE_TRAJECTORY_MAX_TAPS in the window */
+        const double highest_hz =
+            SDRE_TRAJECTORY_KERNEL_HB / (SDRE_TRAJECTORY_MIN_HALF_SAMPLES * dt);
+        const double lowest_hz = 2.0 * SDRE_TRAJECTORY_KERNEL_HB /
+                                 (((double)SDRE_TRAJECTORY_MAX_TAPS - 1.0) * dt);
+        snprintf(message, message_len,
+                 "--trajectory-bandwidth %g Hz outside %.4g..%.4g Hz, the smoother's range for "
+                 "the %g s sample period of %s",
+                 o->trajectory_bandwidth_hz, lowest_hz, highest_hz, dt, o->trajectory_path);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
+/* Reference, duration and metrics window of the run; BAD_OPTIONS with a message otherwise
+ * (SETUP_FAILED for a file the tracking mode's smoother cannot take). */
 static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
                                             double **traj_t, double **traj_y, size_t *traj_n,
                                             char *message, size_t message_len)
@@ -131,6 +169,9 @@ static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_
         if (!(cfg->duration_s > 0.0)) {
             snprintf(message, message_len, "trajectory ends at t <= 0; give --duration");
             return SDRE_SIL_RUN_BAD_OPTIONS;
+        }
+        if (cfg->controller.mode == SDRE_MODE_TRACKING) {
+            return smooth_trajectory(o, cfg, message, message_len);
         }
         return SDRE_SIL_RUN_COMPLETED;
     }
@@ -198,6 +239,8 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     if (status != SDRE_SIL_RUN_COMPLETED) {
         free(traj_t);
         free(traj_y);
+        memset(&cfg->reference.trajectory, 0, sizeof cfg->reference.trajectory);
+        memset(&cfg->reference.smoother, 0, sizeof cfg->reference.smoother);
         return status;
     }
     result->trajectory_samples = traj_n;
@@ -237,6 +280,8 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     free(traj_y);
     cfg->reference.trajectory.time_s = NULL;
     cfg->reference.trajectory.position_m = NULL;
+    cfg->reference.smoother.table.time_s = NULL;
+    cfg->reference.smoother.table.position_m = NULL;
     result->metrics.wall_seconds = wall;
     result->log_seconds = log.seconds;
     result->speed_up = wall > 0.0 ? result->metrics.sim_seconds / wall : (double)INFINITY;

@@ -19,8 +19,11 @@ extern "C" {
 /** How a run ended; the values are sdre-sil's exit statuses. */
 typedef enum sdre_sil_run_status {
     SDRE_SIL_RUN_COMPLETED = 0,    /**< every tick ran, everything finite, files written */
-    SDRE_SIL_RUN_SETUP_FAILED = 1, /**< a file could not be written, or the controller refused
-                                        its configuration */
+    SDRE_SIL_RUN_SETUP_FAILED = 1, /**< a file could not be written, the controller refused
+                                        its configuration, or (tracking mode) the trajectory
+                                        file is not uniformly sampled or the smoother's
+                                        bandwidth is outside the range its sample period
+                                        allows */
     SDRE_SIL_RUN_BAD_OPTIONS = 2,  /**< the options make no run: parameters not physical, an
                                         amplitude beyond the stroke, an unreadable trajectory
                                         file, no metrics window */
@@ -42,7 +45,8 @@ typedef struct sdre_sil_hooks {
 /** What a run did. */
 typedef struct sdre_sil_result {
     sdre_sim_sil_config config;     /**< as run (duration, metrics window, ...); the trajectory
-                                         arrays are freed: time_s and position_m are NULL */
+                                         arrays are freed: time_s and position_m are NULL, in
+                                         the trajectory and in the smoother's table */
     size_t trajectory_samples;      /**< rows of the trajectory file, 0 for the sine */
     sdre_sim_sil_outcome outcome;
     sdre_status controller_init_status; /**< of sdre_controller_init() */

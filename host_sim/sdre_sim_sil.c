@@ -6,8 +6,8 @@
 
 static const double two_pi = 6.283185307179586476925286766559;
 
-void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_t *cursor,
-                             sdre_setpoint *sp)
+void sdre_sim_reference_target(const sdre_sim_reference *ref, double time_s, size_t *cursor,
+                               sdre_setpoint *sp)
 {
     memset(sp, 0, sizeof *sp);
     if (!ref->use_trajectory) {
@@ -50,6 +50,56 @@ void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_
             sp->velocity_m_s = slope;
         }
     }
+}
+
+void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_t *cursor,
+                             sdre_setpoint *sp)
+{
+    sdre_flat_reference flat;
+    if (!ref->use_trajectory || !ref->smooth_trajectory) {
+        sdre_sim_reference_target(ref, time_s, cursor, sp);
+        return;
+    }
+    if (sdre_trajectory_smoother_eval(&ref->smoother, time_s, &flat) != SDRE_OK) {
+        size_t k;
+        for (k = 0; k <= SDRE_FLAT_ORDER; ++k) {
+            flat.y[k] = (double)NAN;
+        }
+    }
+    sp->position_m = flat.y[0];
+    sp->velocity_m_s = flat.y[1];
+    sp->acceleration_m_s2 = flat.y[2];
+    sp->jerk_m_s3 = flat.y[3];
+    sp->snap_m_s4 = flat.y[4];
+    sp->crackle_m_s5 = flat.y[5];
+}
+
+double sdre_sim_trajectory_sample_period(const sdre_sim_trajectory *tr)
+{
+    if (tr == NULL || tr->time_s == NULL || tr->position_m == NULL || tr->count < 2u) {
+        return (double)NAN;
+    }
+    return (tr->time_s[tr->count - 1u] - tr->time_s[0]) / (double)(tr->count - 1u);
+}
+
+sdre_status sdre_sim_reference_smooth(sdre_sim_reference *ref, double bandwidth_hz)
+{
+    sdre_trajectory_table table;
+    sdre_trajectory_smoother smoother;
+    if (ref == NULL || !ref->use_trajectory) {
+        return SDRE_INVALID_INPUT;
+    }
+    table.time_s = ref->trajectory.time_s;
+    table.position_m = ref->trajectory.position_m;
+    table.count = ref->trajectory.count;
+    table.sample_period_s = sdre_sim_trajectory_sample_period(&ref->trajectory);
+    /* the init checks the table (uniform, finite) and the bandwidth against its period */
+    if (sdre_trajectory_smoother_init(&smoother, &table, bandwidth_hz) != SDRE_OK) {
+        return SDRE_INVALID_INPUT;
+    }
+    ref->smoother = smoother;
+    ref->smooth_trajectory = true;
+    return SDRE_OK;
 }
 
 void sdre_sim_sil_config_paper(sdre_sim_sil_config *cfg)
@@ -164,19 +214,22 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
 
     for (k = 0; k < nticks; ++k) {
         const double t = work->rig.time_s;
-        sdre_setpoint sp;
+        sdre_setpoint sp;     /* what the metrics compare with */
+        sdre_setpoint demand; /* what the controller gets (sp but for a smoothed trajectory) */
         sdre_sim_tick rec;
         double true_state[SDRE_MODEL_N];
         sdre_tick_outcome out;
 
-        sdre_sim_reference_eval(&cfg->reference, t, &cursor, &sp);
+        sdre_sim_reference_target(&cfg->reference, t, &cursor, &sp);
+        sdre_sim_reference_eval(&cfg->reference, t, &cursor, &demand);
         memcpy(true_state, work->rig.plant.x, sizeof(true_state));
-        out = sdre_controller_step(&work->controller, &hal, t, &sp, &report);
+        out = sdre_controller_step(&work->controller, &hal, t, &demand, &report);
         metrics->ticks = k + 1u;
 
         if (on_tick != NULL) {
             rec.time_s = t;
             rec.setpoint = sp;
+            rec.demand = demand;
             memcpy(rec.true_state, true_state, sizeof(true_state));
             rec.report = &report;
             rec.outcome = out;
@@ -231,6 +284,7 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     metrics->sim_seconds = (double)metrics->ticks * tick;
     metrics->gain_holds = work->controller.gain_holds;
     metrics->fault_ticks = work->controller.fault_ticks;
+    metrics->saturated_ticks = work->controller.saturated_ticks;
     metrics->faults = work->controller.faults_latched;
     if (metrics->window_ticks > 0u) {
         metrics->rms_error_m = sqrt(sum_sq / (double)metrics->window_ticks);

@@ -11,6 +11,7 @@
 #include <stdbool.h>
 #include "sdre_controller.h"
 #include "sdre_sim_rig.h"
+#include "sdre_trajectory.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,16 +31,51 @@ typedef struct sdre_sim_reference {
     bool use_trajectory;              /**< false: sine */
     sdre_sine sine;                   /**< y_d = offset + A sin(2 pi f t) */
     sdre_sim_trajectory trajectory;
+    /** Trajectory only. false (the paper mode): the controller gets the linear interpolation
+     *  and its slope, higher derivatives 0. true (the tracking mode): it gets the firmware's
+     *  table smoother (sdre_trajectory.h) with five derivatives, the code a board runs; the
+     *  metrics still compare with the linear interpolation. Set by
+     *  sdre_sim_reference_smooth(). */
+    bool smooth_trajectory;
+    sdre_trajectory_smoother smoother; /**< of the trajectory, when smooth_trajectory */
 } sdre_sim_reference;
 
-/** @brief Setpoint of @p ref at @p time_s; @p cursor (start at 0) speeds up monotone lookups. */
+/** @brief The sample period of a uniformly sampled trajectory: (t_last - t_0) / (count - 1) (s);
+ *         NaN for fewer than two samples or NULL arrays. */
+double sdre_sim_trajectory_sample_period(const sdre_sim_trajectory *tr);
+
+/**
+ * @brief Set @p ref up to give the controller its trajectory through the firmware's smoother of
+ *        bandwidth @p bandwidth_hz (Hz), sampled at sdre_sim_trajectory_sample_period().
+ * @return SDRE_OK (ref->smooth_trajectory set); SDRE_INVALID_INPUT for NULL, a reference
+ *         without a trajectory, a table that is not uniformly sampled
+ *         (sdre_trajectory_table_check()) or a bandwidth the smoother refuses for that sample
+ *         period (sdre_trajectory_smoother_init()); @p ref is untouched then.
+ */
+sdre_status sdre_sim_reference_smooth(sdre_sim_reference *ref, double bandwidth_hz);
+
+/** @brief The setpoint the controller gets from @p ref at @p time_s: the sine, the trajectory's
+ *         linear interpolation, or (smooth_trajectory) the smoother's output, all six entries
+ *         (NaN when the smoother refuses the time, which the controller latches as a setpoint
+ *         fault); @p cursor (start at 0) speeds up monotone lookups. */
 void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_t *cursor,
                              sdre_setpoint *sp);
+
+/** @brief What the metrics compare with at @p time_s: the sine, or the trajectory's linear
+ *         interpolation and its slope (higher derivatives 0) also when the controller gets the
+ *         smoothed one, so that the smoothing is part of what is measured. @p cursor as for
+ *         sdre_sim_reference_eval(). */
+void sdre_sim_reference_target(const sdre_sim_reference *ref, double time_s, size_t *cursor,
+                               sdre_setpoint *target);
 
 /** Everything of one tick, for a log. */
 typedef struct sdre_sim_tick {
     double time_s;                      /**< t_k (s) */
-    sdre_setpoint setpoint;             /**< y_d, ydot_d */
+    sdre_setpoint setpoint;             /**< y_d, ydot_d: the reference the metrics compare with
+                                             (sdre_sim_reference_target()) */
+    sdre_setpoint demand;               /**< the setpoint the controller got
+                                             (sdre_sim_reference_eval()); equal to setpoint but
+                                             for a smoothed trajectory */
     double true_state[SDRE_MODEL_N];    /**< plant state at t_k */
     const sdre_tick_report *report;     /**< the controller's report of this tick */
     sdre_tick_outcome outcome;
@@ -73,6 +109,8 @@ typedef struct sdre_sim_metrics {
     double peak_reference_speed_m_s; /**< max |ydot_d| over the run */
     uint32_t gain_holds;        /**< controller ticks with a held gain (whole run) */
     uint32_t fault_ticks;       /**< controller ticks in the safe state (whole run) */
+    uint32_t saturated_ticks;   /**< controller ticks whose command was at a DAC limit
+                                     (whole run) */
     uint32_t faults;            /**< latched fault bits at the end */
     uint32_t ticks;             /**< ticks run */
     uint32_t window_ticks;      /**< ticks inside the metrics window */

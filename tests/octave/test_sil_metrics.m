@@ -105,4 +105,8 @@ options = struct('amplitude', 0.02, 'frequency', '2', 'duration', 3, 'q', 8e5, '
                  'fault', {{'pressure_a:stuck:2', 'spool:offset:2.5:2.6:0.01'}}, ...
                  'estop', '2.8:2.9');
 check_case(tool, work, 'options', args, options, timing);
+
+% The tracking mode on a sine beyond the valve: the controller word and a saturated count.
+check_case(tool, work, 'tracking', '--controller tracking --amplitude 0.1 --frequency 3', ...
+           struct('controller', 'tracking', 'amplitude', 0.1, 'frequency', 3), timing);
 disp('octave.sil_metrics: ok');
