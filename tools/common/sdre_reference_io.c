@@ -65,6 +65,35 @@ static void fill_nan(double *K, size_t n)
     }
 }
 
+/* The five gains of an ok row from fields[0..4]; false, with the message, when one does not
+ * parse. */
+static bool parse_gains(char *const *fields, double K[SDRE_REFERENCE_N], const char *path,
+                        size_t line_no, char *message, size_t message_size)
+{
+    size_t i;
+    for (i = 0u; i < SDRE_REFERENCE_N; ++i) {
+        if (!sdre_csv_parse_double(fields[i], &K[i])) {
+            say(message, message_size, "%s:%lu: K%lu is not a number", path,
+                (unsigned long)line_no, (unsigned long)(i + 1u));
+            return false;
+        }
+    }
+    return true;
+}
+
+/* Closes @p f; an error-free read of no entry is SDRE_REFERENCE_READ_EMPTY. */
+static sdre_reference_read_status finish(FILE *f, sdre_reference_read_status status, size_t count,
+                                         const char *path, const char *what, char *message,
+                                         size_t message_size)
+{
+    fclose(f);
+    if (status == SDRE_REFERENCE_READ_OK && count == 0u) {
+        say(message, message_size, "%s: no %s", path, what);
+        return SDRE_REFERENCE_READ_EMPTY;
+    }
+    return status;
+}
+
 sdre_reference_read_status sdre_reference_read_hydraulic(const char *path, sdre_reference_row *rows,
                                                          size_t max_rows, size_t *count,
                                                          char *message, size_t message_size)
@@ -83,7 +112,6 @@ sdre_reference_read_status sdre_reference_read_hydraulic(const char *path, sdre_
            next_line(f, path, true, &line_no, &status, message, message_size)) {
         sdre_reference_row *row;
         size_t n;
-        size_t i;
         if (!header_seen) {
             header_seen = true; /* ydot,y,PL,vedot,ve,q,r,status,K1,...,K5 */
             continue;
@@ -110,23 +138,14 @@ sdre_reference_read_status sdre_reference_read_hydraulic(const char *path, sdre_
             break;
         }
         fill_nan(row->K, SDRE_REFERENCE_N);
-        for (i = 0u; row->ok && i < SDRE_REFERENCE_N; ++i) {
-            if (!sdre_csv_parse_double(fields[8u + i], &row->K[i])) {
-                say(message, message_size, "%s:%lu: K%lu is not a number", path,
-                    (unsigned long)line_no, (unsigned long)(i + 1u));
-                status = SDRE_REFERENCE_READ_MALFORMED;
-            }
+        if (row->ok &&
+            !parse_gains(fields + 8u, row->K, path, line_no, message, message_size)) {
+            status = SDRE_REFERENCE_READ_MALFORMED;
+            break;
         }
-        if (status == SDRE_REFERENCE_READ_OK) {
-            ++*count;
-        }
+        ++*count;
     }
-    fclose(f);
-    if (status == SDRE_REFERENCE_READ_OK && *count == 0u) {
-        say(message, message_size, "%s: no rows", path);
-        status = SDRE_REFERENCE_READ_EMPTY;
-    }
-    return status;
+    return finish(f, status, *count, path, "rows", message, message_size);
 }
 
 bool sdre_reference_read_parameter(const char *path, const char *name, double *value)
@@ -214,12 +233,7 @@ sdre_reference_read_status sdre_reference_read_generic(const char *path,
             ++*count;
         }
     }
-    fclose(f);
-    if (status == SDRE_REFERENCE_READ_OK && *count == 0u) {
-        say(message, message_size, "%s: no cases", path);
-        status = SDRE_REFERENCE_READ_EMPTY;
-    }
-    return status;
+    return finish(f, status, *count, path, "cases", message, message_size);
 }
 
 sdre_reference_read_status sdre_reference_read_outputs(const char *path,
@@ -240,7 +254,6 @@ sdre_reference_read_status sdre_reference_read_outputs(const char *path,
            next_line(f, path, false, &line_no, &status, message, message_size)) {
         sdre_reference_output *row;
         size_t n;
-        size_t i;
         if (*count >= max_rows) {
             say(message, message_size, "%s: more than %lu lines", path, (unsigned long)max_rows);
             status = SDRE_REFERENCE_READ_TOO_MANY;
@@ -262,21 +275,12 @@ sdre_reference_read_status sdre_reference_read_outputs(const char *path,
             status = SDRE_REFERENCE_READ_MALFORMED;
             break;
         }
-        for (i = 0u; row->ok && i < SDRE_REFERENCE_N; ++i) {
-            if (!sdre_csv_parse_double(fields[1u + i], &row->K[i])) {
-                say(message, message_size, "%s:%lu: K%lu is not a number", path,
-                    (unsigned long)line_no, (unsigned long)(i + 1u));
-                status = SDRE_REFERENCE_READ_MALFORMED;
-            }
+        if (row->ok &&
+            !parse_gains(fields + 1u, row->K, path, line_no, message, message_size)) {
+            status = SDRE_REFERENCE_READ_MALFORMED;
+            break;
         }
-        if (status == SDRE_REFERENCE_READ_OK) {
-            ++*count;
-        }
+        ++*count;
     }
-    fclose(f);
-    if (status == SDRE_REFERENCE_READ_OK && *count == 0u) {
-        say(message, message_size, "%s: no lines", path);
-        status = SDRE_REFERENCE_READ_EMPTY;
-    }
-    return status;
+    return finish(f, status, *count, path, "lines", message, message_size);
 }
