@@ -42,6 +42,8 @@ void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
     a->model_gain[1] = model->flow_gain_neg;
     a->flow_gain[0] = a->model_gain[0];
     a->flow_gain[1] = a->model_gain[1];
+    a->edge_V[0] = model->deadband_pos_V;
+    a->edge_V[1] = model->deadband_neg_V;
 }
 
 void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cfg,
@@ -52,9 +54,6 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
     const double head = model->supply_pressure_Pa - fabs(x[SDRE_X_PL]);
     const double lambda = a->forgetting;
     const double flow = model->piston_area_m2 * x[SDRE_X_YDOT];
-    double opening;
-    double phi;
-    double weight_needed;
     int side;
     if (!cfg->enabled || !isfinite(command_V)) {
         return;
@@ -97,28 +96,50 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
     }
     if (ve > model->deadband_pos_V + cfg->min_opening_V) {
         side = 0;
-        opening = ve - model->deadband_pos_V;
     } else if (ve < model->deadband_neg_V - cfg->min_opening_V) {
         side = 1;
-        opening = ve - model->deadband_neg_V;
     } else {
         return;
     }
-    phi = opening * sqrt(head);
-    if (!isfinite(phi) || !isfinite(flow)) {
-        return;
-    }
-    a->sum_q_phi[side] = lambda * a->sum_q_phi[side] + flow * phi;
-    a->sum_phi_phi[side] = lambda * a->sum_phi_phi[side] + phi * phi;
-    ++a->updates[side];
-    /* Enough excitation: min_weight of a second's worth of the smallest usable opening. */
-    weight_needed = cfg->min_weight * (cfg->min_opening_V * cfg->min_opening_V *
-                                       model->supply_pressure_Pa) / tick_s;
-    if (a->sum_phi_phi[side] > weight_needed) {
-        const double k = a->sum_q_phi[side] / a->sum_phi_phi[side];
-        const double lo = a->model_gain[side] / cfg->bound_ratio;
-        const double hi = a->model_gain[side] * cfg->bound_ratio;
-        a->flow_gain[side] = k < lo ? lo : (k > hi ? hi : k);
+    {
+        /* Q_L = k (ve - v_edge) s = k (ve s) + (k v_edge) (-s): linear in k and c = k v_edge. */
+        const double root = sqrt(head);
+        const double ra = ve * root;
+        const double rb = -root;
+        const double model_edge = side == 0 ? model->deadband_pos_V : model->deadband_neg_V;
+        /* Enough excitation: min_weight of a second's worth of the smallest usable opening. */
+        const double weight_needed = cfg->min_weight * cfg->min_opening_V * cfg->min_opening_V *
+                                     model->supply_pressure_Pa / tick_s;
+        double *m = a->sums[side];
+        double det;
+        if (!isfinite(ra) || !isfinite(flow)) {
+            return;
+        }
+        m[0] = lambda * m[0] + ra * ra;
+        m[1] = lambda * m[1] + ra * rb;
+        m[2] = lambda * m[2] + rb * rb;
+        m[3] = lambda * m[3] + flow * ra;
+        m[4] = lambda * m[4] + flow * rb;
+        ++a->updates[side];
+        /* Both parameters need a spread of ve: the normal equations' determinant against its
+         * scale (0 for a single ve, 1 for uncorrelated regressors). */
+        det = m[0] * m[2] - m[1] * m[1];
+        if (m[2] * cfg->min_opening_V * cfg->min_opening_V > weight_needed &&
+            det > 0.05 * m[0] * m[2]) {
+            const double k = (m[3] * m[2] - m[4] * m[1]) / det;
+            const double c = (m[0] * m[4] - m[1] * m[3]) / det;
+            if (isfinite(k) && isfinite(c) && k > 0.0) {
+                const double lo = a->model_gain[side] / cfg->bound_ratio;
+                const double hi = a->model_gain[side] * cfg->bound_ratio;
+                /* |edge| within [|model| / r, |model| r], on the model's side */
+                const double edge = fabs(c / k);
+                const double e_lo = fabs(model_edge) / cfg->bound_ratio;
+                const double e_hi = fabs(model_edge) * cfg->bound_ratio;
+                const double e = edge < e_lo ? e_lo : (edge > e_hi ? e_hi : edge);
+                a->flow_gain[side] = k < lo ? lo : (k > hi ? hi : k);
+                a->edge_V[side] = side == 0 ? e : -e;
+            }
+        }
     }
 }
 
@@ -128,5 +149,7 @@ void sdre_adaptation_apply(const sdre_adaptation *a, const sdre_model_params *mo
     *out = *model;
     out->flow_gain_pos = a->flow_gain[0];
     out->flow_gain_neg = a->flow_gain[1];
+    out->deadband_pos_V = a->edge_V[0];
+    out->deadband_neg_V = a->edge_V[1];
     out->valve_input_gain = a->valve_gain;
 }

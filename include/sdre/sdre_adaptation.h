@@ -1,16 +1,17 @@
 /**
  * @file sdre_adaptation.h
- * @brief Flow-gain adaptation of the tracking mode: least-squares estimates of the valve's two
- *        flow gains from the rig's own measurements, for the model inverse (docs/tracking.md).
+ * @brief Adaptation of the tracking mode: least-squares estimates of the valve's two flow gains,
+ *        its dead-band edges and its gain from the rig's own measurements, for the model inverse
+ *        (docs/tracking.md section 5).
  *
  * The orifice law of the model, Q_L = k_q (ve - v_edge) sqrt(P_s - |P_L|) outside the dead
  * band, is a static relation between measured quantities: the load flow Q_L = A_p ydot (the
  * compressibility term V_0/(2 beta) dP_L/dt is below 0.1 % of it on the rig's motions), the spool
- * position ve (LVDT) and the load pressure P_L. Each side's k_q is estimated by recursive least
- * squares with exponential forgetting, k = sum(Q phi) / sum(phi^2), phi = (ve - v_edge)
- * sqrt(P_s - |P_L|), over ticks where the spool is well outside the dead band and the command is
- * not at a DAC limit (the freeze), after a start-up time, bounded to a band around the model's
- * value. The estimate is not a gradient on the tracking error: its error does not drive its own
+ * position ve (LVDT) and the load pressure P_L, linear in k_q and k_q v_edge: each side's pair is
+ * fitted by recursive least squares with exponential forgetting, Q_L = k_q (ve s) +
+ * (k_q v_edge)(-s), s = sqrt(P_s - |P_L|), over ticks where the spool is well outside the dead
+ * band and the command is not at a DAC limit (the freeze), after a start-up time, bounded to a
+ * band around the model's values. The estimate is not a gradient on the tracking error: its error does not drive its own
  * update, and with a time constant far above the loop's (1 s against tens of ms) the loop sees a
  * slowly varying feed-forward scale.
  */
@@ -57,9 +58,11 @@ typedef struct sdre_adaptation {
     double valve_gain;        /**< k_e in use (-) */
     double model_valve_gain;  /**< the model's k_e */
     uint32_t valve_updates;   /**< ticks that updated k_e */
-    double sum_q_phi[2];    /**< forgetting sums of Q_L phi (m^6/(s^2 V Pa^0.5)) */
-    double sum_phi_phi[2];  /**< forgetting sums of phi^2 (V^2 Pa) */
+    double sums[2][5];      /**< forgetting sums of the regression Q_L = k a + c b, a = ve s,
+                                 b = -s, s = sqrt(P_s - |P_L|), c = k v_edge: a a, a b, b b,
+                                 Q_L a, Q_L b */
     double flow_gain[2];    /**< the estimates in use (m^3/(s V Pa^0.5)) */
+    double edge_V[2];       /**< the dead-band edges in use (V): v_ep, v_en */
     double model_gain[2];   /**< the model's values, the start and the centre of the bounds */
     double valid_time_s;    /**< time of valid ticks so far (s) */
     double forgetting;      /**< exp(-tick / time constant), per tick (-) */

@@ -7,11 +7,14 @@
 
 #define TICK_S 1e-3
 
+/* The true dead-band edges of the synthetic valve, as factors of the model's. */
+static double g_edge_factor = 1.0;
+
 /* A state on the orifice law with flow gain k: ydot = k (ve - edge) sqrt(Ps - |PL|) / Ap. */
 static void state_on_orifice(const sdre_model_params *p, double k, double ve, double PL,
                              double x[SDRE_MODEL_N])
 {
-    const double edge = ve > 0.0 ? p->deadband_pos_V : p->deadband_neg_V;
+    const double edge = g_edge_factor * (ve > 0.0 ? p->deadband_pos_V : p->deadband_neg_V);
     x[SDRE_X_VE] = ve;
     x[SDRE_X_VEDOT] = 0.0;
     x[SDRE_X_PL] = PL;
@@ -58,6 +61,26 @@ static void test_recovers_gains(void **state)
     sdre_adaptation_apply(&a, &p, &out);
     assert_true(out.flow_gain_pos == a.flow_gain[0] && out.flow_gain_neg == a.flow_gain[1]);
     assert_true(out.valve_input_gain == a.valve_gain && out.piston_area_m2 == p.piston_area_m2);
+}
+
+static void test_recovers_edges(void **state)
+{
+    sdre_model_params p;
+    sdre_adaptation_config cfg;
+    sdre_adaptation a;
+    (void)state;
+    sdre_model_params_default(&p);
+    sdre_adaptation_config_default(&cfg);
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
+    g_edge_factor = 1.25;
+    run(&a, &cfg, &p, 0.9 * p.flow_gain_pos, 1.1 * p.flow_gain_neg, p.valve_input_gain, 3000,
+        false);
+    g_edge_factor = 1.0;
+    /* two parameters a side, exact data: both recovered */
+    ASSERT_CLOSE(a.edge_V[0], 1.25 * p.deadband_pos_V, 1e-9, 0.0);
+    ASSERT_CLOSE(a.edge_V[1], 1.25 * p.deadband_neg_V, 1e-9, 0.0);
+    ASSERT_CLOSE(a.flow_gain[0], 0.9 * p.flow_gain_pos, 1e-9, 0.0);
+    ASSERT_CLOSE(a.flow_gain[1], 1.1 * p.flow_gain_neg, 1e-9, 0.0);
 }
 
 static void test_guards(void **state)
@@ -119,6 +142,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recovers_gains),
+        cmocka_unit_test(test_recovers_edges),
         cmocka_unit_test(test_guards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
