@@ -1,5 +1,6 @@
 /* Flow-gain adaptation of the tracking mode (see sdre_adaptation.h). */
 #include "sdre_adaptation.h"
+#include "sdre_checks_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -15,14 +16,13 @@ void sdre_adaptation_config_default(sdre_adaptation_config *cfg)
     cfg->min_command_V = 0.2;
 }
 
-static bool finite_positive(double v) { return isfinite(v) && v > 0.0; }
 
 sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg)
 {
-    if (cfg == NULL || !finite_positive(cfg->time_constant_s) || !isfinite(cfg->start_after_s) ||
-        cfg->start_after_s < 0.0 || !finite_positive(cfg->min_opening_V) ||
-        !finite_positive(cfg->min_weight) || !isfinite(cfg->bound_ratio) ||
-        !finite_positive(cfg->min_command_V) ||
+    if (cfg == NULL || !sdre_finite_positive(cfg->time_constant_s) || !isfinite(cfg->start_after_s) ||
+        cfg->start_after_s < 0.0 || !sdre_finite_positive(cfg->min_opening_V) ||
+        !sdre_finite_positive(cfg->min_weight) || !isfinite(cfg->bound_ratio) ||
+        !sdre_finite_positive(cfg->min_command_V) ||
         !(cfg->bound_ratio > 1.0)) {
         return SDRE_INVALID_INPUT;
     }
@@ -44,6 +44,14 @@ void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
     a->flow_gain[1] = a->model_gain[1];
     a->edge_V[0] = model->deadband_pos_V;
     a->edge_V[1] = model->deadband_neg_V;
+}
+
+/* v held within [centre / ratio, centre * ratio] (centre > 0). */
+static double bounded(double v, double centre, double ratio)
+{
+    const double lo = centre / ratio;
+    const double hi = centre * ratio;
+    return v < lo ? lo : (v > hi ? hi : v);
 }
 
 void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cfg,
@@ -70,30 +78,8 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
     if (a->valid_time_s < cfg->start_after_s || saturated || !(head > 0.0)) {
         return;
     }
-    {
-        const double u_f = a->command_filter.value;
-        const double z = x[SDRE_X_VE] +
-                         2.0 * model->valve_damping / model->valve_natural_freq_rad_s *
-                             x[SDRE_X_VEDOT] -
-                         model->spool_bias_V;
-        /* Away from the dead band only: its crossings are where ve'' (left out of z) and the
-         * command's spikes are large. */
-        const bool open = ve > model->deadband_pos_V + cfg->min_opening_V ||
-                          ve < model->deadband_neg_V - cfg->min_opening_V;
-        if (open && fabs(u_f) > cfg->min_command_V && isfinite(z)) {
-            const double weight_needed_u = cfg->min_weight * cfg->min_command_V *
-                                           cfg->min_command_V / tick_s;
-            a->sum_z_u = lambda * a->sum_z_u + z * u_f;
-            a->sum_u_u = lambda * a->sum_u_u + u_f * u_f;
-            ++a->valve_updates;
-            if (a->sum_u_u > weight_needed_u) {
-                const double k = a->sum_z_u / a->sum_u_u;
-                const double lo = a->model_valve_gain / cfg->bound_ratio;
-                const double hi = a->model_valve_gain * cfg->bound_ratio;
-                a->valve_gain = k < lo ? lo : (k > hi ? hi : k);
-            }
-        }
-    }
+    /* Away from the dead band only: near it the orifice law is blended, and its crossings are
+     * where ve'' (left out of the valve's z) and the command's spikes are large. */
     if (ve > model->deadband_pos_V + cfg->min_opening_V) {
         side = 0;
     } else if (ve < model->deadband_neg_V - cfg->min_opening_V) {
@@ -102,14 +88,29 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
         return;
     }
     {
+        /* The valve: ve_f + (2 zeta / w) vedot_f - v_e0 = k_e u_f. */
+        const double u_f = a->command_filter.value;
+        const double z = ve +
+                         2.0 * model->valve_damping / model->valve_natural_freq_rad_s *
+                             x[SDRE_X_VEDOT] -
+                         model->spool_bias_V;
+        if (fabs(u_f) > cfg->min_command_V && isfinite(z)) {
+            a->sum_z_u = lambda * a->sum_z_u + z * u_f;
+            a->sum_u_u = lambda * a->sum_u_u + u_f * u_f;
+            ++a->valve_updates;
+            if (a->sum_u_u >
+                cfg->min_weight * cfg->min_command_V * cfg->min_command_V / tick_s) {
+                a->valve_gain = bounded(a->sum_z_u / a->sum_u_u, a->model_valve_gain,
+                                        cfg->bound_ratio);
+            }
+        }
+    }
+    {
         /* Q_L = k (ve - v_edge) s = k (ve s) + (k v_edge) (-s): linear in k and c = k v_edge. */
         const double root = sqrt(head);
         const double ra = ve * root;
         const double rb = -root;
         const double model_edge = side == 0 ? model->deadband_pos_V : model->deadband_neg_V;
-        /* Enough excitation: min_weight of a second's worth of the smallest usable opening. */
-        const double weight_needed = cfg->min_weight * cfg->min_opening_V * cfg->min_opening_V *
-                                     model->supply_pressure_Pa / tick_s;
         double *m = a->sums[side];
         double det;
         if (!isfinite(ra) || !isfinite(flow)) {
@@ -121,22 +122,18 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
         m[3] = lambda * m[3] + flow * ra;
         m[4] = lambda * m[4] + flow * rb;
         ++a->updates[side];
-        /* Both parameters need a spread of ve: the normal equations' determinant against its
+        /* Enough samples (sum of s^2 against min_weight seconds' worth at full head), and a
+         * spread of ve for both parameters: the normal equations' determinant against its
          * scale (0 for a single ve, 1 for uncorrelated regressors). */
         det = m[0] * m[2] - m[1] * m[1];
-        if (m[2] * cfg->min_opening_V * cfg->min_opening_V > weight_needed &&
+        if (m[2] > cfg->min_weight * model->supply_pressure_Pa / tick_s &&
             det > 0.05 * m[0] * m[2]) {
             const double k = (m[3] * m[2] - m[4] * m[1]) / det;
             const double c = (m[0] * m[4] - m[1] * m[3]) / det;
             if (isfinite(k) && isfinite(c) && k > 0.0) {
-                const double lo = a->model_gain[side] / cfg->bound_ratio;
-                const double hi = a->model_gain[side] * cfg->bound_ratio;
-                /* |edge| within [|model| / r, |model| r], on the model's side */
-                const double edge = fabs(c / k);
-                const double e_lo = fabs(model_edge) / cfg->bound_ratio;
-                const double e_hi = fabs(model_edge) * cfg->bound_ratio;
-                const double e = edge < e_lo ? e_lo : (edge > e_hi ? e_hi : edge);
-                a->flow_gain[side] = k < lo ? lo : (k > hi ? hi : k);
+                /* |edge| near the model's, on the model's side */
+                const double e = bounded(fabs(c / k), fabs(model_edge), cfg->bound_ratio);
+                a->flow_gain[side] = bounded(k, a->model_gain[side], cfg->bound_ratio);
                 a->edge_V[side] = side == 0 ? e : -e;
             }
         }

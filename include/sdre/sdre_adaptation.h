@@ -36,9 +36,10 @@ typedef struct sdre_adaptation_config {
                                       default 0.5: the filters and the loop settle first */
     double min_opening_V;        /**< |ve - v_edge| below this is not used (V), > 0; default 0.3:
                                       clear of the dead band's blend and of spool noise */
-    double min_weight;           /**< sum(phi^2) an estimate needs before it is used, relative
-                                      to (min_opening_V sqrt(P_s))^2 per second of samples;
-                                      > 0; default 0.1 */
+    double min_weight;           /**< excitation an estimate needs before it is used, in
+                                      seconds of samples: sum(s^2) above this times P_s / tick
+                                      for the flow fit, sum(u_f^2) above this times
+                                      min_command_V^2 / tick for the valve; > 0; default 0.1 */
     double bound_ratio;          /**< estimates stay within [model / r, model * r], r > 1;
                                       default 2 */
     double min_command_V;        /**< valve gain: |filtered command| below this is not used
