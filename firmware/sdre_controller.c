@@ -1,6 +1,7 @@
 /* The 1 kHz SDRE position controller: configuration, init, and the tick as its pipeline of
  * stages (see sdre_controller.h and docs/design.md section 6). */
 #include "sdre_controller.h"
+#include "sdre_checks_internal.h"
 #include "sdre_acquisition.h"
 #include "sdre_demand.h"
 #include "sdre_law.h"
@@ -63,28 +64,27 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     sdre_adaptation_config_default(&cfg->adaptation);
 }
 
-static bool finite_positive(double v) { return isfinite(v) && v > 0.0; }
 
 static sdre_status config_check(const sdre_controller_config *cfg)
 {
     const double nyquist_hz = 0.5 / cfg->tick_s;
     size_t i;
     if (sdre_model_params_check(&cfg->model) != SDRE_OK || !isfinite(cfg->q) || cfg->q < 0.0 ||
-        !finite_positive(cfg->r) || !finite_positive(cfg->tick_s) ||
+        !sdre_finite_positive(cfg->r) || !sdre_finite_positive(cfg->tick_s) ||
         (cfg->method != SDRE_METHOD_STRUCTURED && cfg->method != SDRE_METHOD_GENERIC) ||
         !sdre_sensor_cal_valid(&cfg->position) || !sdre_sensor_cal_valid(&cfg->pressure_a) ||
         !sdre_sensor_cal_valid(&cfg->pressure_b) || !sdre_sensor_cal_valid(&cfg->spool) ||
-        !finite_positive(cfg->position_filter_hz) || !(cfg->position_filter_hz < nyquist_hz) ||
-        !finite_positive(cfg->spool_filter_hz) || !(cfg->spool_filter_hz < nyquist_hz) ||
-        !finite_positive(cfg->pressure_filter_hz) || !(cfg->pressure_filter_hz < nyquist_hz) ||
+        !sdre_finite_positive(cfg->position_filter_hz) || !(cfg->position_filter_hz < nyquist_hz) ||
+        !sdre_finite_positive(cfg->spool_filter_hz) || !(cfg->spool_filter_hz < nyquist_hz) ||
+        !sdre_finite_positive(cfg->pressure_filter_hz) || !(cfg->pressure_filter_hz < nyquist_hz) ||
         !isfinite(cfg->dac_min_V) || !isfinite(cfg->dac_max_V) ||
         !(cfg->dac_min_V < cfg->dac_max_V) || !isfinite(cfg->valve_safe_V) ||
         cfg->valve_safe_V < cfg->dac_min_V || cfg->valve_safe_V > cfg->dac_max_V ||
-        !finite_positive(cfg->stroke_limit_m) || !isfinite(cfg->plausibility_speed_m_s) ||
+        !sdre_finite_positive(cfg->stroke_limit_m) || !isfinite(cfg->plausibility_speed_m_s) ||
         cfg->plausibility_speed_m_s < 0.0 || !isfinite(cfg->plausibility_ratio) ||
         cfg->plausibility_ratio < 0.0 || cfg->plausibility_ratio >= 1.0 ||
         !isfinite(cfg->deadband_compensation) || cfg->deadband_compensation < 0.0 ||
-        cfg->deadband_compensation > 1.0 || !finite_positive(cfg->deadband_blend_V) ||
+        cfg->deadband_compensation > 1.0 || !sdre_finite_positive(cfg->deadband_blend_V) ||
         (cfg->mode != SDRE_MODE_PAPER && cfg->mode != SDRE_MODE_TRACKING) ||
         sdre_inverse_config_check(&cfg->inverse) != SDRE_OK ||
         sdre_adaptation_config_check(&cfg->adaptation) != SDRE_OK ||

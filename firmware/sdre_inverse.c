@@ -1,5 +1,6 @@
 /* Flat-output inverse of the model (eqs. 7, 9-12) with truncated-Taylor jets; sdre_inverse.h. */
 #include "sdre_inverse.h"
+#include "sdre_checks_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -89,13 +90,12 @@ void sdre_inverse_config_default(sdre_inverse_config *cfg)
 }
 
 static bool in_open_unit_interval(double v) { return isfinite(v) && v > 0.0 && v < 1.0; }
-static bool positive(double v) { return isfinite(v) && v > 0.0; }
 
 sdre_status sdre_inverse_config_check(const sdre_inverse_config *cfg)
 {
-    if (cfg == NULL || !positive(cfg->friction_smoothing_speed_m_s) ||
-        !positive(cfg->deadband_blend_flow_m3_s) || !positive(cfg->deadband_crossing_time_s) ||
-        !in_open_unit_interval(cfg->pressure_limit_fraction) || !positive(cfg->command_limit_V) ||
+    if (cfg == NULL || !sdre_finite_positive(cfg->friction_smoothing_speed_m_s) ||
+        !sdre_finite_positive(cfg->deadband_blend_flow_m3_s) || !sdre_finite_positive(cfg->deadband_crossing_time_s) ||
+        !in_open_unit_interval(cfg->pressure_limit_fraction) || !sdre_finite_positive(cfg->command_limit_V) ||
         !in_open_unit_interval(cfg->saturation_knee_fraction)) {
         return SDRE_INVALID_INPUT;
     }

@@ -1,5 +1,6 @@
 /* The paper's hydraulic model: parameters, flow coefficient, SDC matrices (eqs. 11, 15, 17-18). */
 #include "sdre_model.h"
+#include "sdre_checks_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -104,7 +105,7 @@ size_t sdre_model_param_find(const char *name)
     return PARAM_COUNT;
 }
 
-static bool positive(double v) { return isfinite(v) && v > 0.0; }
+bool sdre_finite_positive(double v) { return isfinite(v) && v > 0.0; }
 static bool non_negative(double v) { return isfinite(v) && v >= 0.0; }
 
 sdre_status sdre_model_params_check(const sdre_model_params *p)
@@ -112,16 +113,16 @@ sdre_status sdre_model_params_check(const sdre_model_params *p)
     if (p == NULL) {
         return SDRE_INVALID_INPUT;
     }
-    if (!positive(p->mass_kg) || !non_negative(p->viscous_friction_Ns_m) ||
+    if (!sdre_finite_positive(p->mass_kg) || !non_negative(p->viscous_friction_Ns_m) ||
         !non_negative(p->coulomb_friction_N) || !non_negative(p->guide_friction_coeff) ||
-        !non_negative(p->guide_normal_load_N) || !positive(p->piston_area_m2) ||
-        !positive(p->chamber_volume_m3) || !positive(p->bulk_modulus_Pa) ||
-        !positive(p->flow_gain_pos) || !positive(p->flow_gain_neg) ||
-        !positive(p->deadband_pos_V) || !isfinite(p->deadband_neg_V) ||
+        !non_negative(p->guide_normal_load_N) || !sdre_finite_positive(p->piston_area_m2) ||
+        !sdre_finite_positive(p->chamber_volume_m3) || !sdre_finite_positive(p->bulk_modulus_Pa) ||
+        !sdre_finite_positive(p->flow_gain_pos) || !sdre_finite_positive(p->flow_gain_neg) ||
+        !sdre_finite_positive(p->deadband_pos_V) || !isfinite(p->deadband_neg_V) ||
         !(p->deadband_neg_V < 0.0) || !isfinite(p->spool_bias_V) ||
-        !positive(p->valve_input_gain) || !positive(p->valve_natural_freq_rad_s) ||
-        !positive(p->valve_damping) || !positive(p->supply_pressure_Pa) ||
-        !positive(p->ve_zero_substitute_V)) {
+        !sdre_finite_positive(p->valve_input_gain) || !sdre_finite_positive(p->valve_natural_freq_rad_s) ||
+        !sdre_finite_positive(p->valve_damping) || !sdre_finite_positive(p->supply_pressure_Pa) ||
+        !sdre_finite_positive(p->ve_zero_substitute_V)) {
         return SDRE_INVALID_INPUT;
     }
     return SDRE_OK;
