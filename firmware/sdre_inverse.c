@@ -84,6 +84,15 @@ void sdre_inverse_config_default(sdre_inverse_config *cfg)
      * flow's rate the crossing lasts about 2 x 10 ms whatever the speed, and the widest width
      * above is what the paper sine's turn (and faster ones) get. */
     cfg->deadband_crossing_time_s = 0.01;
+    /* A faster turn than the paper sine's would cross in less than those 1.35 valve time
+     * constants (2.8 ms at 20 mm, 3 Hz) and saturate the command: the widest blend grows with
+     * A_p |y''| to keep the crossing at 1.35 time constants. */
+    cfg->deadband_valve_time_constants = 1.35;
+    /* The friction criterion above, v_s > sqrt(0.77 V_0/(2 beta) F_s a)/A_p, grows with the
+     * turn's acceleration a; v_s sqrt(1 + (a/a_s)^2) with a_s = 2 m/s^2 meets it with a factor
+     * of at least 2.5 at every a (closest near a = 2 m/s^2), and is the paper sine's 10 mm/s
+     * within 27 % at its turn (20 mm at 3 Hz: 37 mm/s). */
+    cfg->friction_smoothing_acceleration_m_s2 = 2.0;
     cfg->pressure_limit_fraction = 0.95;
     cfg->command_limit_V = 10.0;
     cfg->saturation_knee_fraction = 0.9;
@@ -95,6 +104,8 @@ sdre_status sdre_inverse_config_check(const sdre_inverse_config *cfg)
 {
     if (cfg == NULL || !sdre_finite_positive(cfg->friction_smoothing_speed_m_s) ||
         !sdre_finite_positive(cfg->deadband_blend_flow_m3_s) || !sdre_finite_positive(cfg->deadband_crossing_time_s) ||
+        !sdre_finite_positive(cfg->deadband_valve_time_constants) ||
+        !sdre_finite_positive(cfg->friction_smoothing_acceleration_m_s2) ||
         !in_open_unit_interval(cfg->pressure_limit_fraction) || !sdre_finite_positive(cfg->command_limit_V) ||
         !in_open_unit_interval(cfg->saturation_knee_fraction)) {
         return SDRE_INVALID_INPUT;
@@ -277,8 +288,24 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
 
     /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s), to order 3 (uses y^(5)). */
     fs = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
-    for (k = 0; k < 4; ++k) {
-        z.d[k] = y[k + 1] / cfg->friction_smoothing_speed_m_s;
+    {
+        /* z = y'/v_s with v_s = v_s0 sqrt(1 + (y''/a_s)^2): 1/v_s as a jet in y'' (uses y^(5)),
+         * h(s) = (1 + s^2)^(-1/2) and its derivatives at s = y''/a_s. */
+        const double a_s = cfg->friction_smoothing_acceleration_m_s2;
+        const double inv_v0 = 1.0 / cfg->friction_smoothing_speed_m_s;
+        const double sc = y[2] / a_s;
+        const double inv_u = 1.0 / (1.0 + sc * sc);
+        const double h = sqrt(inv_u);
+        jet speed, accel;
+        f[0] = inv_v0 * h;
+        f[1] = -inv_v0 * sc * h * inv_u;
+        f[2] = inv_v0 * (2.0 * sc * sc - 1.0) * h * inv_u * inv_u;
+        f[3] = inv_v0 * 3.0 * sc * (3.0 - 2.0 * sc * sc) * h * inv_u * inv_u * inv_u;
+        for (k = 0; k < 4; ++k) {
+            speed.d[k] = y[k + 1];
+            accel.d[k] = y[k + 2] / a_s;
+        }
+        z = jet_mul(speed, jet_compose(f, accel));
     }
     {
         const double t = tanh(z.d[0]);
@@ -342,9 +369,17 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
      * rate (the width's own rate of change is left out of the derivatives: it matters only
      * inside the blend, where the crossing is a transition, not a model to follow). */
     {
-        const double widest = cfg->deadband_blend_flow_m3_s / sqrt(p->supply_pressure_Pa);
+        /* The widest blend grows with the rigid-body flow rate A_p |y''| so that the crossing
+         * lasts at least deadband_valve_time_constants valve time constants 1/(zeta w): a
+         * faster turn gets a wider blend instead of a spool step the valve cannot make. */
+        const double valve_time_s = cfg->deadband_valve_time_constants /
+                                    (p->valve_damping * p->valve_natural_freq_rad_s);
+        const double inv_root_ps = 1.0 / sqrt(p->supply_pressure_Pa);
+        const double rigid = 0.5 * valve_time_s * p->piston_area_m2 * fabs(y[2]) * inv_root_ps;
+        double widest = cfg->deadband_blend_flow_m3_s * inv_root_ps;
         const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;
         double width = fabs(open.d[1]) * cfg->deadband_crossing_time_s;
+        widest = rigid > widest ? rigid : widest;
         width = width < narrowest ? narrowest : (width > widest ? widest : width);
         blend = deadband_blend(p, width, open.d[0], f);
     }

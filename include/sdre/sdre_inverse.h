@@ -19,7 +19,8 @@
  *
  * Where the exact inverse does not exist or is not smooth, and what is done there:
  * - Friction: the model's (F_c + mu N) sgn(ydot) has no derivative at ydot = 0; tanh(ydot/v_s)
- *   replaces sgn (equal to it within 1e-9 once |ydot| > 10.7 v_s).
+ *   replaces sgn (equal to it within 1e-9 once |ydot| > 10.7 v_s), with v_s growing with the
+ *   acceleration so that a fast turn's reversal does not ask for more oil than the valve has.
  * - Dead band: at zero flow any ve in [v_en, v_ep] fits and the exact inverse jumps between the
  *   edges. Over a band of openings around zero flow, 2 Q_w/sqrt(P_s) wide (Q_w, a flow, is the
  *   blend width: 2 Q_w of flow at zero load), ve runs from the negative branch through ve = 0
@@ -27,7 +28,8 @@
  *   slope falling along a smoothstep to each branch's and value, slope, curvature and third
  *   derivative matched at the joints: ve, ve' and ve'' are continuous, and ve is monotone in the
  *   flow, so a flow that dithers around 0 moves the spool a little, never from edge to edge. The
- *   crossing takes about 2 Q_w / |dQ_L/dt|. Inside the blend the model passes less flow than
+ *   crossing takes about 2 Q_w / |dQ_L/dt|, and at least deadband_valve_time_constants
+ *   valve time constants (Q_w grows with A_p |y''| for turns faster than the paper sine's). Inside the blend the model passes less flow than
  *   Q_L (none in the band).
  * - |P_L| >= P_s admits no flow. Above a knee the pressure is compressed smoothly (C^4) toward
  *   pressure_limit_fraction P_s, which it never reaches.
@@ -37,9 +39,9 @@
  *   u_ff step (27 mV on the paper's 40 mm 1 Hz sine, where P_L changes sign inside the dead-band
  *   blend); the inverse of a model with a kink cannot be smoother.
  *
- * With the defaults, the paper's sine needs |u_ff| up to 4.5 V while cruising and 7.2 V at the
- * turns, and spends 24 ms of each cycle in the dead-band blend. Cost: one tanh, three sqrt and
- * about 150 flops per call; no loops but the fixed ones over the jet orders.
+ * With the defaults, the paper's sine needs |u_ff| up to 4.5 V while cruising and 6.0 V at the
+ * turns, and spends 24 ms of each cycle in the dead-band blend. Cost: one tanh, four sqrt (two
+ * more per limiter above its knee) and about 180 flops per call; no loops but the fixed ones over the jet orders.
  */
 #ifndef SDRE_INVERSE_H
 #define SDRE_INVERSE_H
@@ -74,14 +76,24 @@ const char *sdre_inverse_status_name(sdre_inverse_status status);
 /** Choices of the inverse; sdre_inverse_config_default() gives the values below, the reasons are
  *  in its source. */
 typedef struct sdre_inverse_config {
-    double friction_smoothing_speed_m_s; /**< v_s of tanh(ydot/v_s) (m/s), > 0; default 0.01 */
+    double friction_smoothing_speed_m_s; /**< v_s0 of tanh(ydot/v_s), v_s = v_s0 sqrt(1 +
+                                              (y''/a_s)^2) (m/s), > 0; default 0.01 */
     double deadband_blend_flow_m3_s;     /**< Q_w, the widest flow over which the dead band is
-                                              crossed (m^3/s), > 0; default 1e-4 */
+                                              crossed at a turn slower than the valve's limit
+                                              (deadband_valve_time_constants) (m^3/s), > 0;
+                                              default 1e-4 */
     double deadband_crossing_time_s;     /**< the blend's width follows the flow's rate,
                                               |dQ_L/dt| times this (s), between
                                               SDRE_INVERSE_NARROWEST_BLEND Q_w and Q_w: a slow
                                               motion crosses the dead band as
                                               quickly as a fast one; > 0; default 0.01 */
+    double deadband_valve_time_constants; /**< the crossing lasts at least this many valve time
+                                              constants 1/(zeta w): the widest blend grows to
+                                              A_p |y''| times half that time, > 0; default 1.35 */
+    double friction_smoothing_acceleration_m_s2; /**< a_s: the friction smoothing speed is
+                                              v_s0 sqrt(1 + (y''/a_s)^2), so a faster turn
+                                              reverses the friction over a comparable time
+                                              (m/s^2), > 0; default 2 */
     double pressure_limit_fraction;      /**< |P_L| stays below this fraction of P_s, in (0, 1);
                                               default 0.95 */
     double command_limit_V;              /**< |u_ff| limit, the DAC range (V), > 0; default 10 */
@@ -90,8 +102,11 @@ typedef struct sdre_inverse_config {
 } sdre_inverse_config;
 
 /** The narrowest dead-band blend, as a fraction of deadband_blend_flow_m3_s: the width of a
- *  motion at constant flow (no flow rate to tie the width to). */
-#define SDRE_INVERSE_NARROWEST_BLEND 1e-3
+ *  motion at constant flow (no flow rate to tie the width to). 5 % of the default Q_w is the
+ *  flow of 0.5 mm/s of piston speed, about six times the rms speed that a table's 1 um/sqrt(Hz)
+ *  white floor keeps through the 8 Hz smoother: a record's quiet stretch does not throw the
+ *  spool across the dead band on the floor's noise (at 0.1 % it did, with 3.5-6 V spikes). */
+#define SDRE_INVERSE_NARROWEST_BLEND 5e-2
 
 /** @brief Fill @p cfg with the defaults (documented on each field). */
 void sdre_inverse_config_default(sdre_inverse_config *cfg);

@@ -71,6 +71,13 @@ static double output_rate(const sdre_model_params *p, const sdre_inverse_config 
     return (16.0 * stencil(p, c, s, t, i, 0.5 * d) - stencil(p, c, s, t, i, d)) / 15.0;
 }
 
+/* The documented friction smoothing speed: v_s0 sqrt(1 + (y''/a_s)^2). */
+static double smoothing_speed(const sdre_inverse_config *c, double accel)
+{
+    const double s = accel / c->friction_smoothing_acceleration_m_s2;
+    return c->friction_smoothing_speed_m_s * sqrt(1.0 + s * s);
+}
+
 static double load_flow_model(const sdre_model_params *p, double ve, double pl)
 {
     /* eq. (10)-(11): Psi(ve) ve sqrt(P_s - |P_L|) */
@@ -81,13 +88,13 @@ static double load_flow_model(const sdre_model_params *p, double ve, double pl)
 /* Residuals of (7), (9)-(11), (12) over one period of a sine, at every instant where the spool
  * is outside the dead-band blend and P_L keeps its sign over the stencil. The force balance is
  * held against the inverse's tanh friction everywhere and against the model's sgn friction where
- * the two agree to 1e-9 (|ydot| >= min_speed). The rates come from Richardson-extrapolated
- * five-point stencils of the outputs (step 1.25e-5 of the period: truncation and rounding near
+ * the two agree to 1e-9 (|ydot| >= min_speed_multiple v_s). The rates come from Richardson-
+ * extrapolated five-point stencils of the outputs (step 1.25e-5 of the period: truncation and rounding near
  * 1e-11, also at the turns, where the tanh moves on a time scale of v_s/|yddot|). near_turn
- * counts the instants slower than min_speed, where the friction's derivatives shape P_L', ve'
+ * counts the instants slower than that, where the friction's derivatives shape P_L', ve'
  * and ve''. */
 static int check_residuals(const sdre_model_params *p, const sdre_inverse_config *c,
-                           const test_ref *s, double min_speed, int *near_turn)
+                           const test_ref *s, double min_speed_multiple, int *near_turn)
 {
     const double period = 2.0 * PI / s->omega_rad_s;
     const double d = 1.25e-5 * period;
@@ -109,7 +116,7 @@ static int check_residuals(const sdre_model_params *p, const sdre_inverse_config
 
         /* the smooth friction: exact on every instant */
         force = p->mass_kg * r.y[2] + p->viscous_friction_Ns_m * r.y[1] +
-                fs * tanh(r.y[1] / c->friction_smoothing_speed_m_s) -
+                fs * tanh(r.y[1] / smoothing_speed(c, r.y[2])) -
                 p->piston_area_m2 * pl;
         scale_force = p->mass_kg * fabs(r.y[2]) + p->viscous_friction_Ns_m * fabs(r.y[1]) + fs;
         assert_true(fabs(force) <= 1e-12 * scale_force);
@@ -121,7 +128,7 @@ static int check_residuals(const sdre_model_params *p, const sdre_inverse_config
         }
         assert_int_equal(st, SDRE_INVERSE_OK);
         ++checked;
-        if (fabs(r.y[1]) >= min_speed) {
+        if (fabs(r.y[1]) >= min_speed_multiple * smoothing_speed(c, r.y[2])) {
             /* (7) with the model's own friction, sgn(ydot) */
             force = p->mass_kg * r.y[2] + p->viscous_friction_Ns_m * r.y[1] +
                     sdre_model_sliding_friction(p, r.y[1]) - p->piston_area_m2 * pl;
@@ -160,10 +167,10 @@ static void test_inverse_matches_model(void **state)
     sdre_model_params_default(&p);
     sdre_inverse_config_default(&c);
     /* Defaults: tanh = sgn to 1e-9 of the force once |ydot| >= 12 v_s (2 F_s e^-24). */
-    assert_true(check_residuals(&p, &c, &paper, 12.0 * c.friction_smoothing_speed_m_s,
+    assert_true(check_residuals(&p, &c, &paper, 12.0,
                                 &near_turn) > 1800);
     assert_true(near_turn > 100);
-    assert_true(check_residuals(&p, &c, &faster, 12.0 * c.friction_smoothing_speed_m_s,
+    assert_true(check_residuals(&p, &c, &faster, 12.0,
                                 &near_turn) > 1500);
     assert_true(near_turn > 100);
     /* A sharper friction sign, and other parameters: the inverse uses them, not the
@@ -176,7 +183,7 @@ static void test_inverse_matches_model(void **state)
     p.flow_gain_neg = 4e-7;
     p.mass_kg = 800.0;
     p.supply_pressure_Pa = 1.2e7;
-    assert_true(check_residuals(&p, &c, &paper, 12.0 * c.friction_smoothing_speed_m_s,
+    assert_true(check_residuals(&p, &c, &paper, 12.0,
                                 &near_turn) > 1800);
     assert_true(near_turn > 10);
 }
@@ -512,7 +519,15 @@ static void test_config_and_names(void **state)
     sdre_inverse_config_default(&c);
     assert_int_equal(sdre_inverse_config_check(&c), SDRE_OK);
     assert_true(c.friction_smoothing_speed_m_s == 0.01 && c.deadband_blend_flow_m3_s == 1e-4);
+    assert_true(c.deadband_valve_time_constants == 1.35 &&
+                c.friction_smoothing_acceleration_m_s2 == 2.0);
     c.deadband_blend_flow_m3_s = -1.0;
+    assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+    sdre_inverse_config_default(&c);
+    c.deadband_valve_time_constants = 0.0;
+    assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+    sdre_inverse_config_default(&c);
+    c.friction_smoothing_acceleration_m_s2 = NAN;
     assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
     sdre_inverse_config_default(&c);
     c.saturation_knee_fraction = 1.0;
