@@ -32,8 +32,8 @@ uint32_t sdre_acquire(const sdre_controller_config *cfg, const sdre_hal *hal,
     sdre_hal_inputs in;
     sdre_hal_status hs;
     uint32_t faults = 0u;
-    memset(m, 0, sizeof *m);
-    memset(&in, 0, sizeof in);
+    (void)memset(m, 0, sizeof *m);
+    (void)memset(&in, 0, sizeof in);
     hs = hal->ops->read_inputs(hal->ctx, &in);
     if (hs == SDRE_HAL_OVERRUN) {
         return SDRE_FAULT_OVERRUN;

@@ -1,5 +1,6 @@
 /* Flow-gain adaptation of the tracking mode (see sdre_adaptation.h). */
 #include "sdre_adaptation.h"
+#include "sdre_sqrt.h"
 #include "sdre_checks_internal.h"
 
 #include <math.h>
@@ -32,7 +33,7 @@ sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg)
 void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
                           const sdre_model_params *model, double spool_filter_hz, double tick_s)
 {
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
     /* Forgetting per tick for the time constant: lambda = exp(-T / tau). */
     a->forgetting = exp(-tick_s / cfg->time_constant_s);
     sdre_svf_design(&a->command_filter, spool_filter_hz, tick_s);
@@ -107,7 +108,7 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
     }
     {
         /* Q_L = k (ve - v_edge) s = k (ve s) + (k v_edge) (-s): linear in k and c = k v_edge. */
-        const double root = sqrt(head);
+        const double root = sdre_sqrt(head);
         const double ra = ve * root;
         const double rb = -root;
         const double model_edge = side == 0 ? model->deadband_pos_V : model->deadband_neg_V;

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include "sdre_linalg.h"
+#include "sdre_sqrt.h"
 
 static inline sdre_complex cx(double re, double im)
 {
@@ -41,15 +42,17 @@ static inline sdre_complex cx_div(sdre_complex a, sdre_complex b)
 static inline sdre_complex cx_sqrt(sdre_complex a)
 {
     double m, t;
-    if (a.re == 0.0 && a.im == 0.0) {
-        return cx(0.0, 0.0);
+    /* Its one caller takes roots of quintics with c[0] != 0 (sdre_poly_roots rejects c[0] == 0),
+     * so 0 is never passed; the guard keeps a.im / (2 t) defined for any caller. */
+    if (a.re == 0.0 && a.im == 0.0) { /* GCOVR_EXCL_BR_LINE */
+        return cx(0.0, 0.0);         /* GCOVR_EXCL_LINE */
     }
     m = hypot(a.re, a.im);
     if (a.re >= 0.0) {
-        t = sqrt(0.5 * (m + a.re));
+        t = sdre_sqrt(0.5 * (m + a.re));
         return cx(t, a.im / (2.0 * t));
     }
-    t = sqrt(0.5 * (m - a.re));
+    t = sdre_sqrt(0.5 * (m - a.re));
     return cx(fabs(a.im) / (2.0 * t), a.im >= 0.0 ? t : -t);
 }
 

@@ -15,7 +15,7 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     if (cfg == NULL) {
         return;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     sdre_model_params_default(&cfg->model);
     cfg->q = 1e6; /* with the 160 Hz position filter Fig. 2 is reproduced: docs/sil.md */
     cfg->r = 1.0;
@@ -55,6 +55,41 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     cfg->plausibility_speed_m_s = 0.05;
     cfg->plausibility_ratio = 0.1;
     cfg->plausibility_ticks = 100u;
+    /* Frozen readings: half an LSB of the 16-bit +/-10 V converter. With the transducers' noise
+     * (sigma 6.5, 27 and 11 LSB for position, pressure, spool) a live channel's longest run
+     * without such a change was 3 ticks over every SIL scenario; without noise, 38 ticks at the
+     * sine's turning points (docs/faults.md). */
+    cfg->frozen_change_V = 0.5 * 20.0 / 65536.0;
+    cfg->frozen_ticks = 100u;
+    /* Position residual (docs/faults.md): the reading's motion against the flow over 20 ms
+     * blocks (a jump), and over 0.2 s blocks summed over 1 s (a drift); the mismatch allowance
+     * covers a plant's
+     * flow gains and dead-band edges 35 % off the model, the noise allowance the transducer's
+     * +/-1.2e-4 m at both ends of a block. */
+    cfg->residual_block_ticks = 20u;
+    cfg->residual_drift_block_ticks = 200u;
+    cfg->residual_noise_m = 3.0 * 1.41421356237309505 * 1.2e-4 / 3.0; /* datasheet 3 sigma */
+    cfg->residual_slow_tau_s = 1.0;
+    cfg->residual_abs_m = 0.001;
+    cfg->residual_rel = 0.35;
+    /* Limits (docs/faults.md): above what every nominal, mismatched and playback scenario
+     * reaches. */
+    cfg->following_error_m = 0.025;
+    cfg->following_error_ticks = 100u;
+    cfg->following_error_action = SDRE_ACTION_STOP;
+    cfg->load_pressure_limit_Pa = 0.95 * cfg->model.supply_pressure_Pa;
+    cfg->load_pressure_ticks = 20u;
+    /* a load pressure near P_s: centre the spool (no flow holds the force; a closed loop could
+     * act on a drifting pressure reading) */
+    cfg->load_pressure_action = SDRE_ACTION_SAFE;
+    cfg->command_limit_V = 9.99;
+    cfg->command_limit_ticks = 500u;
+    cfg->command_limit_action = SDRE_ACTION_INDICATE;
+    cfg->stroke_limit_action = SDRE_ACTION_SAFE;
+    cfg->command_slew_V_per_s = 0.0; /* the paper's law: no limit */
+    cfg->stop_deceleration_m_s2 = 2.0;
+    cfg->startup_hold_s = 0.02;
+    cfg->startup_speed_m_s = 0.05;
     cfg->deadband_compensation = 0.0; /* the paper's law */
     cfg->deadband_blend_V = 0.05;
     cfg->nominal_state[SDRE_X_VE] = 1.0; /* spool open, at rest: a stabilizable state */
@@ -64,6 +99,12 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     sdre_adaptation_config_default(&cfg->adaptation);
 }
 
+
+static bool action_valid(sdre_fault_action a)
+{
+    return a == SDRE_ACTION_INDICATE || a == SDRE_ACTION_HOLD || a == SDRE_ACTION_STOP ||
+           a == SDRE_ACTION_SAFE || a == SDRE_ACTION_VALVE_OFF;
+}
 
 static sdre_status config_check(const sdre_controller_config *cfg)
 {
@@ -92,6 +133,24 @@ static sdre_status config_check(const sdre_controller_config *cfg)
         cfg->feedforward_lead_s > 10.0 * cfg->tick_s) {
         return SDRE_INVALID_INPUT;
     }
+    if (!isfinite(cfg->frozen_change_V) || cfg->frozen_change_V < 0.0 ||
+        cfg->residual_block_ticks == 0u || cfg->residual_drift_block_ticks == 0u ||
+        !isfinite(cfg->residual_noise_m) ||
+        cfg->residual_noise_m < 0.0 ||
+        !sdre_finite_positive(cfg->residual_slow_tau_s) || !isfinite(cfg->residual_abs_m) ||
+        cfg->residual_abs_m < 0.0 || !isfinite(cfg->residual_rel) || cfg->residual_rel < 0.0 ||
+        cfg->residual_rel >= 1.0 ||
+        !isfinite(cfg->following_error_m) || cfg->following_error_m < 0.0 ||
+        !isfinite(cfg->load_pressure_limit_Pa) || cfg->load_pressure_limit_Pa < 0.0 ||
+        !isfinite(cfg->command_limit_V) || cfg->command_limit_V < 0.0 ||
+        !action_valid(cfg->following_error_action) || !action_valid(cfg->load_pressure_action) ||
+        !action_valid(cfg->command_limit_action) || !action_valid(cfg->stroke_limit_action) ||
+        !isfinite(cfg->command_slew_V_per_s) || cfg->command_slew_V_per_s < 0.0 ||
+        !sdre_finite_positive(cfg->stop_deceleration_m_s2) || !isfinite(cfg->startup_hold_s) ||
+        cfg->startup_hold_s < 0.0 || !isfinite(cfg->startup_speed_m_s) ||
+        cfg->startup_speed_m_s < 0.0) {
+        return SDRE_INVALID_INPUT;
+    }
     for (i = 0; i < SDRE_MODEL_N; ++i) {
         if (!isfinite(cfg->nominal_state[i])) {
             return SDRE_INVALID_INPUT;
@@ -110,7 +169,7 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     if (st != SDRE_OK) {
         return st;
     }
-    memset(c, 0, sizeof *c);
+    (void)memset(c, 0, sizeof *c);
     c->cfg = *cfg;
     sdre_estimator_init(&c->estimator, cfg->position_filter_hz, cfg->spool_filter_hz,
                         cfg->pressure_filter_hz, cfg->tick_s);
@@ -123,9 +182,27 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     if (st != SDRE_OK) {
         return st;
     }
-    memcpy(c->state, cfg->nominal_state, sizeof c->state);
+    (void)memcpy(c->state, cfg->nominal_state, sizeof c->state);
     c->has_time = false;
+    sdre_supervisor_restart(&c->sup);
     return SDRE_OK;
+}
+
+/* The detectors and the start-up sequence start again; a frozen channel's run and the last
+ * command (the slew limit's origin) carry over. */
+static void restart_supervision(sdre_controller *c)
+{
+    /* cppcheck-suppress misra-c2012-9.3 ; a struct copy, not a partial array initializer */
+    sdre_supervisor_state kept = c->sup;
+    c->implausible_ticks = 0u;
+    sdre_estimator_restart(&c->estimator); /* the filters restart from the next valid reading */
+    sdre_supervisor_restart(&c->sup);
+    (void)memcpy(c->sup.frozen_anchor_SI, kept.frozen_anchor_SI, sizeof c->sup.frozen_anchor_SI);
+    (void)memcpy(c->sup.frozen_run, kept.frozen_run, sizeof c->sup.frozen_run);
+    (void)memcpy(c->sup.frozen_primed, kept.frozen_primed, sizeof c->sup.frozen_primed);
+    c->sup.active = kept.active;
+    c->sup.last_command_V = kept.last_command_V;
+    c->sup.has_command = kept.has_command;
 }
 
 bool sdre_controller_clear_faults(sdre_controller *c)
@@ -134,9 +211,43 @@ bool sdre_controller_clear_faults(sdre_controller *c)
         return false;
     }
     c->faults_latched = 0u;
-    c->implausible_ticks = 0u;
-    sdre_estimator_restart(&c->estimator); /* the filters restart from the next valid reading */
+    restart_supervision(c);
     return true;
+}
+
+bool sdre_controller_reset(sdre_controller *c, uint32_t *remaining)
+{
+    uint32_t kept;
+    if (c == NULL) {
+        if (remaining != NULL) {
+            *remaining = 0xFFFFFFFFu;
+        }
+        return false;
+    }
+    kept = c->faults_latched & c->sup.active;
+    if (kept != c->faults_latched) {
+        const sdre_fault_action before = sdre_supervisor_action(&c->cfg, c->faults_latched);
+        const uint32_t cleared = c->faults_latched & ~kept;
+        c->faults_latched = kept;
+        if (before >= SDRE_ACTION_SAFE &&
+            sdre_supervisor_action(&c->cfg, kept) < SDRE_ACTION_SAFE) {
+            restart_supervision(c); /* the state was not tracked: start up again */
+        }
+        /* a cleared limit needs fresh evidence */
+        if ((cleared & SDRE_FAULT_FOLLOWING_ERROR) != 0u) {
+            c->sup.following_run = 0u;
+        }
+        if ((cleared & SDRE_FAULT_LOAD_PRESSURE) != 0u) {
+            c->sup.pressure_run = 0u;
+        }
+        if ((cleared & SDRE_FAULT_COMMAND_LIMIT) != 0u) {
+            c->sup.command_run = 0u;
+        }
+    }
+    if (remaining != NULL) {
+        *remaining = c->faults_latched;
+    }
+    return c->faults_latched == 0u;
 }
 
 /* The report, filled once from the stages' results. A tick that ended safe (law NULL) reports
@@ -146,22 +257,22 @@ static void fill_report(sdre_tick_report *report, const sdre_controller *c, doub
                         const sdre_demand *demand, const sdre_law_output *law,
                         const sdre_hal_outputs *out, sdre_tick_outcome outcome)
 {
-    memset(report, 0, sizeof *report);
+    (void)memset(report, 0, sizeof *report);
     report->time_s = time_s;
     report->position_m = meas->position_m;
     report->pressure_a_Pa = meas->pressure_a_Pa;
     report->pressure_b_Pa = meas->pressure_b_Pa;
     report->spool_V = meas->spool_V;
-    memcpy(report->reference, demand->x_d, sizeof report->reference);
+    (void)memcpy(report->reference, demand->x_d, sizeof report->reference);
     if (law != NULL) {
-        memcpy(report->state, x, sizeof report->state);
-        memcpy(report->gain, law->gain, sizeof report->gain);
+        (void)memcpy(report->state, x, sizeof report->state);
+        (void)memcpy(report->gain, law->gain, sizeof report->gain);
         report->u_unlimited_V = law->u_unlimited_V;
         report->gain_status = law->gain_status;
         report->saturated = law->saturated;
     } else {
-        memcpy(report->state, c->state, sizeof report->state);
-        memcpy(report->gain, c->gain, sizeof report->gain);
+        (void)memcpy(report->state, c->state, sizeof report->state);
+        (void)memcpy(report->gain, c->gain, sizeof report->gain);
         report->u_unlimited_V = out->valve_V;
         report->gain_status = SDRE_NOT_STABILIZABLE;
         report->saturated = false;
@@ -169,6 +280,10 @@ static void fill_report(sdre_tick_report *report, const sdre_controller *c, doub
     report->u_V = out->valve_V;
     report->faults = c->faults_latched;
     report->outcome = outcome;
+    report->action = sdre_supervisor_action(&c->cfg, c->faults_latched);
+    report->phase = c->sup.phase;
+    report->position_residual_m[0] = c->sup.residual_fast_m;
+    report->position_residual_m[1] = c->sup.residual_slow_m;
 }
 
 sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, double time_s,
@@ -179,8 +294,12 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     double x[SDRE_MODEL_N];
     sdre_demand demand;
     sdre_law_output law;
+    sdre_setpoint sequence_sp;
+    const sdre_setpoint *reference;
     bool law_ran = false;
+    bool estimated = false;
     uint32_t faults;
+    uint32_t active;
     sdre_hal_outputs out;
     sdre_tick_outcome outcome;
 
@@ -191,36 +310,63 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     cfg = &c->cfg;
     ++c->ticks;
 
-    /* Acquisition: the tick's time and readings. */
+    /* Acquisition: the tick's time and readings; the frozen-reading check sees every reading,
+     * also while a fault is latched, so that a reset knows whether a channel lives again. */
     faults = sdre_supervisor_check_time(time_s, &c->has_time, &c->last_time_s);
     faults |= sdre_acquire(cfg, hal, &meas);
     faults |= sdre_supervisor_check_estop(&meas);
+    faults |= sdre_supervisor_check_frozen(cfg, &meas, faults, &c->sup) |
+              sdre_supervisor_check_readings(cfg, &meas, faults, &c->sup);
 
-    /* Estimation: only fully valid readings reach the filters, so a fault never corrupts the
-     * last good state; each new estimate is supervised. */
-    if (faults == 0u && c->faults_latched == 0u) {
+    /* Estimation: only fully valid readings reach the filters, and only while no fault that
+     * stops the loop (SAFE or worse) is latched, so a fault never corrupts the last good state;
+     * each new estimate is supervised. */
+    if (faults == 0u && sdre_supervisor_action(cfg, c->faults_latched) < SDRE_ACTION_SAFE) {
         sdre_estimator_update(&c->estimator, meas.position_m, meas.pressure_a_Pa,
                               meas.pressure_b_Pa, meas.spool_V);
         sdre_estimator_state(&c->estimator, x);
         faults |= sdre_supervisor_check_state(cfg, x, &c->implausible_ticks);
+        faults |= sdre_supervisor_check_residual(cfg, &meas, &c->sup);
+        estimated = true;
     } else {
         sdre_estimator_state(&c->estimator, x);
+        c->sup.residual_primed = false; /* no increment across a gap */
     }
+    c->faults_latched |= faults;
 
-    /* Reference. */
+    /* Reference: the sequence (start-up, hold, controlled stop) shapes the setpoint. */
+    reference = sdre_supervisor_reference(cfg, sdre_supervisor_action(cfg, c->faults_latched), x,
+                                          sp, &c->sup, &sequence_sp);
     if (cfg->mode == SDRE_MODE_TRACKING) {
         sdre_model_params adapted;
         sdre_adaptation_apply(&c->adaptation, &cfg->model, &adapted);
-        faults |= sdre_demand_from_setpoint(cfg, &adapted, c->estimate_lag_s, sp, x, &demand);
+        faults |= sdre_demand_from_setpoint(cfg, &adapted, c->estimate_lag_s, reference, x,
+                                            &demand);
     } else {
-        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, c->estimate_lag_s, sp, x, &demand);
+        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, c->estimate_lag_s, reference, x,
+                                            &demand);
     }
-
-    /* Law, only while no fault is latched. */
+    if (estimated) {
+        faults |= sdre_supervisor_check_limits(cfg, x, demand.x_d[SDRE_X_Y], &c->sup);
+    }
     c->faults_latched |= faults;
-    if (c->faults_latched == 0u) {
-        c->faults_latched |= sdre_law_compute(cfg, x, &demand, c->gain, &c->ws, &law);
+
+    /* Law, while the latched faults allow a closed loop. */
+    if (sdre_supervisor_action(cfg, c->faults_latched) < SDRE_ACTION_SAFE) {
+        const uint32_t law_fault = sdre_law_compute(cfg, x, &demand, c->gain, &c->ws, &law);
         law_ran = true;
+        faults |= law_fault;
+        if (law_fault == 0u) {
+            faults |= sdre_supervisor_check_command(cfg, law.u_unlimited_V, &c->sup);
+        }
+        c->faults_latched |= faults;
+        if (reference != NULL) {
+            sdre_supervisor_note_reference(&c->sup, reference->position_m,
+                                           reference->velocity_m_s);
+        } else {
+            sdre_supervisor_note_reference(&c->sup, demand.x_d[SDRE_X_Y],
+                                           demand.x_d[SDRE_X_YDOT]);
+        }
         if (law.gain_status != SDRE_OK) {
             ++c->gain_holds;
             if (law.gain_status != SDRE_NOT_STABILIZABLE) {
@@ -229,15 +375,21 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
         }
     }
 
-    /* Supervisor: the law's command, or the safe one while a fault is latched. */
-    outcome = sdre_supervisor_outputs(cfg, c->faults_latched, law_ran ? &law : NULL, &out);
+    /* Supervisor: the law's command, or the safe one while such a fault is latched. */
+    outcome = sdre_supervisor_outputs(cfg, c->faults_latched, law_ran ? &law : NULL, &c->sup,
+                                      &out);
     if (hal->ops->write_outputs(hal->ctx, &out) != SDRE_HAL_OK) {
         c->faults_latched |= SDRE_FAULT_HAL_WRITE; /* the next tick goes safe */
+        faults |= SDRE_FAULT_HAL_WRITE;
     }
+    /* What a reset may clear: causes seen this tick. The state's detectors count only when the
+     * state was estimated; a non-finite command is a one-tick event. */
+    active = faults & ~(uint32_t)SDRE_FAULT_COMMAND;
+    c->sup.active = active;
     if (outcome == SDRE_TICK_SAFE) {
         ++c->fault_ticks;
     } else {
-        if (law.saturated) {
+        if (law_ran && law.saturated) {
             ++c->saturated_ticks;
         }
         if (cfg->mode == SDRE_MODE_TRACKING) {
@@ -254,10 +406,10 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     /* Commit: a valid gain is kept as the held one (also when its command was not finite);
      * the state is the last good one once a command went out. */
     if (law_ran && law.gain_status == SDRE_OK) {
-        memcpy(c->gain, law.gain, sizeof c->gain);
+        (void)memcpy(c->gain, law.gain, sizeof c->gain);
     }
     if (outcome != SDRE_TICK_SAFE) {
-        memcpy(c->state, x, sizeof c->state);
+        (void)memcpy(c->state, x, sizeof c->state);
     }
     return outcome;
 }

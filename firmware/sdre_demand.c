@@ -102,7 +102,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
                                    const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d)
 {
-    memset(d->x_d, 0, sizeof d->x_d);
+    (void)memset(d->x_d, 0, sizeof d->x_d);
     d->u_ff_V = 0.0;
     if (sp != NULL) {
         d->x_d[SDRE_X_YDOT] = sp->velocity_m_s;
@@ -117,7 +117,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
     if (cfg->mode == SDRE_MODE_TRACKING) {
         sdre_setpoint hold;
         uint32_t fault;
-        memset(&hold, 0, sizeof hold);
+        (void)memset(&hold, 0, sizeof hold);
         hold.position_m = d->x_d[SDRE_X_Y];
         if (sp != NULL && !(isfinite(sp->acceleration_m_s2) && isfinite(sp->jerk_m_s3) &&
                             isfinite(sp->snap_m_s4) && isfinite(sp->crackle_m_s5))) {
@@ -125,7 +125,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
         }
         fault = tracking_demand(cfg, inverse_model, lag_s, sp != NULL ? sp : &hold, d);
         if (fault != 0u || !(isfinite(d->u_ff_V))) {
-            memset(d->x_d, 0, sizeof d->x_d);
+            (void)memset(d->x_d, 0, sizeof d->x_d);
             d->x_d[SDRE_X_Y] = hold.position_m;
             d->u_ff_V = 0.0;
             return SDRE_FAULT_SETPOINT;

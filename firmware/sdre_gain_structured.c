@@ -5,6 +5,7 @@
  * K follows from sum_i K_i n_i(s) = alpha(s) - a(s) with n(s) = adj(sI - A) B, which the
  * sparsity makes triangular except for one 2x2 block. */
 #include "sdre_gain.h"
+#include "sdre_sqrt.h"
 #include "sdre_complex_ops.h"
 #include "sdre_gain_internal.h"
 
@@ -17,14 +18,14 @@
 void sdre_structured_ws_init(sdre_structured_ws *ws)
 {
     if (ws != NULL) {
-        memset(ws, 0, sizeof *ws); /* warm = false: the next solve starts cold */
+        (void)memset(ws, 0, sizeof *ws); /* warm = false: the next solve starts cold */
     }
 }
 
 void sdre_gain_ws_init(sdre_gain_ws *ws)
 {
     if (ws != NULL) {
-        memset(ws, 0, sizeof *ws);
+        (void)memset(ws, 0, sizeof *ws);
     }
 }
 
@@ -83,7 +84,7 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
             return SDRE_NO_CONVERGENCE;
         }
     }
-    memcpy(roots, ws->w_roots, sizeof roots);
+    (void)memcpy(roots, ws->w_roots, sizeof roots);
     st = sdre_poly_roots(SDRE_MODEL_N, c, ws->warm, SDRE_STRUCTURED_MAX_SWEEPS, roots, &sweeps);
     if (st == SDRE_NO_CONVERGENCE && ws->warm) {
         unsigned cold = 0;
@@ -113,8 +114,8 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
     }
     for (i = 0; i < SDRE_MODEL_N; ++i) {
         /* multiply by (s - s_i): new[j] = old[j-1] - s_i old[j] (lowest first, degree i+1) */
-        for (j = i + 1; j > 0; --j) {
-            alpha[j] = cx_sub(alpha[j - 1], cx_mul(poles[i], alpha[j]));
+        for (j = i + 1u; j > 0u; --j) {
+            alpha[j] = cx_sub(alpha[j - 1u], cx_mul(poles[i], alpha[j]));
         }
         alpha[0] = cx_sub(cx(0.0, 0.0), cx_mul(poles[i], alpha[0]));
     }
@@ -135,7 +136,7 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
     delta[4] = alpha[4].re - a4;
 
     d = sdc->a13 * sdc->a35;
-    ky = sqrt(q / r);
+    ky = sdre_sqrt(q / r);
     /* s^0: b4 d K_y = alpha_0; a cheap consistency check of the roots. */
     if (!(fabs(delta[0] / (sdc->b4 * d) - ky) <= KY_CHECK_TOL * ky)) {
         ws->warm = false;
@@ -158,10 +159,10 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
             return SDRE_NO_CONVERGENCE;
         }
     }
-    memcpy(ws->w_roots, roots, sizeof roots);
-    memcpy(ws->poles, poles, sizeof poles);
+    (void)memcpy(ws->w_roots, roots, sizeof roots);
+    (void)memcpy(ws->poles, poles, sizeof poles);
     ws->warm = true;
-    memcpy(K, k, sizeof k);
+    (void)memcpy(K, k, sizeof k);
     return SDRE_OK;
 }
 
@@ -177,7 +178,7 @@ static sdre_status generic_hydraulic(const sdre_sdc *sdc, double q, double r, sd
         return SDRE_NOT_STABILIZABLE; /* same rule as the structured route */
     }
     sdre_sdc_to_dense(sdc, A, B);
-    memset(Q, 0, sizeof Q);
+    (void)memset(Q, 0, sizeof Q);
     Q[SDRE_X_Y * SDRE_MODEL_N + SDRE_X_Y] = q;
     /* Controllability is decided by the rule above; near the edge the pair is controllable
      * however small its subdiagonal, so no tolerance here. */
@@ -194,18 +195,19 @@ static sdre_status generic_hydraulic(const sdre_sdc *sdc, double q, double r, sd
     /* Near a dead-band edge the dense route loses the near-uncontrollable position mode
      * (there H has an eigenvalue pair of 1e-8 next to entries of 1e10); the exact identity
      * K_y = sqrt(q/r) catches a gain that is wrong, not merely inaccurate. */
-    if (!(fabs(Kg[SDRE_X_Y] - sqrt(q / r)) <= GENERIC_KY_CHECK_TOL * sqrt(q / r))) {
+    if (!(fabs(Kg[SDRE_X_Y] - sdre_sqrt(q / r)) <= GENERIC_KY_CHECK_TOL * sdre_sqrt(q / r))) {
         return SDRE_NO_CONVERGENCE;
     }
-    memcpy(K, Kg, sizeof Kg);
+    (void)memcpy(K, Kg, sizeof Kg);
     return SDRE_OK;
 }
 
 sdre_status sdre_gain_sdc(const sdre_sdc *sdc, double q, double r, sdre_gain_method method,
                           sdre_gain_ws *ws, double K[SDRE_MODEL_N])
 {
-    if (sdc == NULL || ws == NULL || K == NULL || !isfinite(q) || !isfinite(r) || !(r > 0.0) ||
-        q < 0.0 || !isfinite(q / r)) {
+    /* Both routes see the same non-finite SDC the same way (a denormal ve can overflow a45). */
+    if (sdc == NULL || ws == NULL || K == NULL || !sdc_finite(sdc) || !isfinite(q) ||
+        !isfinite(r) || !(r > 0.0) || q < 0.0 || !isfinite(q / r)) {
         return SDRE_INVALID_INPUT;
     }
     if (method == SDRE_METHOD_GENERIC) {

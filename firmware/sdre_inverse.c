@@ -1,5 +1,7 @@
 /* Flat-output inverse of the model (eqs. 7, 9-12) with truncated-Taylor jets; sdre_inverse.h. */
 #include "sdre_inverse.h"
+#include "sdre_sqrt.h"
+#include "sdre_inverse_internal.h"
 #include "sdre_checks_internal.h"
 
 #include <math.h>
@@ -136,7 +138,7 @@ static bool soft_limit(double x, double knee, double limit, double f[4])
         g3 = 0.0;
     } else {
         const double z2 = z * z;
-        const double q = 1.0 / sqrt(sqrt(1.0 + z2 * z2)); /* (1 + z^4)^(-1/4) */
+        const double q = 1.0 / sdre_sqrt(sdre_sqrt(1.0 + z2 * z2)); /* (1 + z^4)^(-1/4) */
         const double q4 = q * q * q * q;
         const double q5 = q4 * q;
         const double q9 = q5 * q4;
@@ -190,7 +192,7 @@ static bool deadband_blend(const sdre_model_params *p, double o_w, double o, dou
     /* e_p/(s - g_p) + e_n/(s - g_n) = o_w: its larger root, s0 > max(g_p, g_n) */
     const double qb = o_w * (g_p + g_n) + e_p + e_n;
     const double qc = o_w * g_p * g_n + e_p * g_n + e_n * g_p;
-    const double s0 = (qb + sqrt(fmax(qb * qb - 4.0 * o_w * qc, 0.0))) / (2.0 * o_w);
+    const double s0 = (qb + sdre_sqrt(fmax(qb * qb - 4.0 * o_w * qc, 0.0))) / (2.0 * o_w);
     const double o_p = 2.0 * e_p / (s0 - g_p);
     const double o_n = 2.0 * e_n / (s0 - g_n);
     double v[3];
@@ -240,7 +242,7 @@ static double jet_sign(jet a)
 static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
                         sdre_inverse_output *out)
 {
-    memset(out, 0, sizeof(*out));
+    (void)memset(out, 0, sizeof(*out));
     out->state[SDRE_X_Y] = isfinite(y0) ? y0 : 0.0;
     if (params_ok) {
         const double centre = -p->spool_bias_V / p->valve_input_gain;
@@ -295,7 +297,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         const double inv_v0 = 1.0 / cfg->friction_smoothing_speed_m_s;
         const double sc = y[2] / a_s;
         const double inv_u = 1.0 / (1.0 + sc * sc);
-        const double h = sqrt(inv_u);
+        const double h = sdre_sqrt(inv_u);
         jet speed, accel;
         f[0] = inv_v0 * h;
         f[1] = -inv_v0 * sc * h * inv_u;
@@ -347,8 +349,9 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     }
     {
         /* radicand P_s - |P_L| with its derivatives, then its square root */
+        /* cppcheck-suppress misra-c2012-9.3 ; a struct from a call, not a partial array list */
         const jet radicand = jet_scaled_sum(-1.0, abs_pl, p->supply_pressure_Pa, unit);
-        const double r = sqrt(radicand.d[0]);
+        const double r = sdre_sqrt(radicand.d[0]);
         f[0] = r;
         f[1] = 0.5 / r;
         f[2] = -0.25 / (r * radicand.d[0]);
@@ -374,7 +377,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
          * faster turn gets a wider blend instead of a spool step the valve cannot make. */
         const double valve_time_s = cfg->deadband_valve_time_constants /
                                     (p->valve_damping * p->valve_natural_freq_rad_s);
-        const double inv_root_ps = 1.0 / sqrt(p->supply_pressure_Pa);
+        const double inv_root_ps = 1.0 / sdre_sqrt(p->supply_pressure_Pa);
         const double rigid = 0.5 * valve_time_s * p->piston_area_m2 * fabs(y[2]) * inv_root_ps;
         double widest = cfg->deadband_blend_flow_m3_s * inv_root_ps;
         const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;

@@ -38,7 +38,7 @@ uint32_t sdre_law_compute(const sdre_controller_config *cfg, const double x[SDRE
     if (out->gain_status == SDRE_OK) {
         out->gain_status = sdre_gain_sdc(&sdc, cfg->q, cfg->r, cfg->method, ws, k_new);
     }
-    memcpy(out->gain, out->gain_status == SDRE_OK ? k_new : held_gain, sizeof out->gain);
+    (void)memcpy(out->gain, out->gain_status == SDRE_OK ? k_new : held_gain, sizeof out->gain);
 
     u = demand->u_ff_V;
     for (i = 0; i < SDRE_MODEL_N; ++i) {

@@ -1,6 +1,7 @@
 /* Dense eigenvalue kernels: radix-2 balancing, Householder Hessenberg reduction, Francis
  * double-shift QR (after EISPACK balanc/orthes/hqr). Row-major, leading dimension ld. */
 #include "sdre_linalg.h"
+#include "sdre_sqrt.h"
 
 #include <float.h>
 #include <math.h>
@@ -27,21 +28,23 @@ void sdre_balance(size_t n, size_t ld, double *a, double *scale)
                 c += a[j * ld + i] * a[j * ld + i];
                 r += a[i * ld + j] * a[i * ld + j];
             }
-            c = sqrt(c);
-            r = sqrt(r);
+            c = sdre_sqrt(c);
+            r = sdre_sqrt(r);
             if (c == 0.0 || r == 0.0) {
                 continue; /* isolated row or column: nothing to balance against */
             }
             s = c + r;
             g = r / 2.0;
-            for (guard = 0; c < g && guard < 1024u; ++guard) {
+            /* The guards only bound the loops: finite norms are within 2^2100 of each other
+             * and each pass closes the gap by 4, so at most about 525 passes. */
+            for (guard = 0; c < g && guard < 1024u; ++guard) { /* GCOVR_EXCL_BR_LINE */
                 f *= 2.0;
                 c *= 2.0;
                 r /= 2.0;
                 g /= 2.0;
             }
             g = c / 2.0;
-            for (guard = 0; g >= r && guard < 1024u; ++guard) {
+            for (guard = 0; g >= r && guard < 1024u; ++guard) { /* GCOVR_EXCL_BR_LINE */
                 f /= 2.0;
                 c /= 2.0;
                 g /= 2.0;
@@ -67,53 +70,53 @@ void sdre_balance(size_t n, size_t ld, double *a, double *scale)
 void sdre_hessenberg(size_t n, size_t ld, double *a)
 {
     size_t k, i, j;
-    if (n < 3) {
+    if (n < 3u) {
         return;
     }
-    for (k = 0; k + 2 < n; ++k) {
+    for (k = 0; k + 2u < n; ++k) {
         double v[SDRE_LINALG_MAX_N];
         double alpha = 0.0, norm, vnorm2 = 0.0, scale = 0.0;
-        for (i = k + 1; i < n; ++i) {
+        for (i = k + 1u; i < n; ++i) {
             scale += fabs(a[i * ld + k]);
         }
         if (scale == 0.0) {
             continue;
         }
-        for (i = k + 1; i < n; ++i) {
+        for (i = k + 1u; i < n; ++i) {
             v[i] = a[i * ld + k] / scale;
             alpha += v[i] * v[i];
         }
-        norm = sqrt(alpha);
-        if (v[k + 1] < 0.0) {
+        norm = sdre_sqrt(alpha);
+        if (v[k + 1u] < 0.0) {
             norm = -norm;
         }
-        v[k + 1] += norm; /* v = x + sign(x1) |x| e1: no cancellation */
-        for (i = k + 1; i < n; ++i) {
+        v[k + 1u] += norm; /* v = x + sign(x1) |x| e1: no cancellation */
+        for (i = k + 1u; i < n; ++i) {
             vnorm2 += v[i] * v[i];
         }
         /* A <- (I - 2 v v^T / v^T v) A (I - 2 v v^T / v^T v) */
         for (j = 0; j < n; ++j) {
             double dot = 0.0;
-            for (i = k + 1; i < n; ++i) {
+            for (i = k + 1u; i < n; ++i) {
                 dot += v[i] * a[i * ld + j];
             }
             dot *= 2.0 / vnorm2;
-            for (i = k + 1; i < n; ++i) {
+            for (i = k + 1u; i < n; ++i) {
                 a[i * ld + j] -= dot * v[i];
             }
         }
         for (i = 0; i < n; ++i) {
             double dot = 0.0;
-            for (j = k + 1; j < n; ++j) {
+            for (j = k + 1u; j < n; ++j) {
                 dot += a[i * ld + j] * v[j];
             }
             dot *= 2.0 / vnorm2;
-            for (j = k + 1; j < n; ++j) {
+            for (j = k + 1u; j < n; ++j) {
                 a[i * ld + j] -= dot * v[j];
             }
         }
-        a[(k + 1) * ld + k] = -norm * scale;
-        for (i = k + 2; i < n; ++i) {
+        a[(k + 1u) * ld + k] = -norm * scale;
+        for (i = k + 2u; i < n; ++i) {
             a[i * ld + k] = 0.0;
         }
     }
@@ -125,23 +128,23 @@ static double sign_of(double magnitude, double sign_source)
 }
 
 /* 1-based element access keeps the transcription of the classic algorithm readable. */
-#define H(i, j) h[((i) - 1) * ld + ((j) - 1)]
+#define H(i, j) h[((i) - 1u) * ld + ((j) - 1u)]
 
 sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
 {
     double wr[SDRE_LINALG_MAX_N + 1], wi[SDRE_LINALG_MAX_N + 1];
     size_t nn, m, l, k, j, i, mmin;
-    unsigned its = 0, total = 0;
+    unsigned total = 0;
     /* dlahqr's budget: 30 sweeps per row, at least 300 */
-    const unsigned total_cap = SDRE_QR_ITERATIONS_PER_EIGENVALUE * (unsigned)(n > 10 ? n : 10);
+    const unsigned total_cap = SDRE_QR_ITERATIONS_PER_EIGENVALUE * (unsigned)(n > 10u ? n : 10u);
     double anorm = 0.0, t = 0.0;
-    double p = 0.0, q = 0.0, r = 0.0, s, w, x, y, z = 0.0, u, v;
+    double p = 0.0, q = 0.0, r = 0.0, s, w, x, y, z, u, v;
 
-    if (h == NULL || eig == NULL || n == 0 || n > SDRE_LINALG_MAX_N || ld < n) {
+    if (h == NULL || eig == NULL || n == 0u || n > SDRE_LINALG_MAX_N || ld < n) {
         return SDRE_INVALID_INPUT;
     }
     for (i = 1; i <= n; ++i) {
-        for (j = (i > 1 ? i - 1 : 1); j <= n; ++j) {
+        for (j = (i > 1u ? i - 1u : 1u); j <= n; ++j) {
             if (!isfinite(H(i, j))) {
                 return SDRE_INVALID_INPUT;
             }
@@ -149,27 +152,27 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
         }
     }
     nn = n;
-    while (nn >= 1) {
-        its = 0;
+    while (nn >= 1u) {
+        unsigned its = 0;
         for (;;) {
             /* Look for a single small subdiagonal element. */
-            for (l = nn; l >= 2; --l) {
-                s = fabs(H(l - 1, l - 1)) + fabs(H(l, l));
+            for (l = nn; l >= 2u; --l) {
+                s = fabs(H(l - 1u, l - 1u)) + fabs(H(l, l));
                 if (s == 0.0) {
                     s = anorm;
                 }
-                if (fabs(H(l, l - 1)) <= DBL_EPSILON * s) {
+                if (fabs(H(l, l - 1u)) <= DBL_EPSILON * s) {
                     /* Ahues-Tisseur test (LAPACK dlahqr): deflate only when the neglected
                      * coupling is also small against the local eigenvalue gap. The plain test
                      * costs small eigenvalues their relative accuracy, and the Hamiltonian's
                      * near-zero pair at the dead-band edge is exactly such a case. */
-                    const double hl = fabs(H(l, l - 1)), hu = fabs(H(l - 1, l));
+                    const double hl = fabs(H(l, l - 1u)), hu = fabs(H(l - 1u, l));
                     const double ab = fmax(hl, hu), ba = fmin(hl, hu);
-                    const double gap = fabs(H(l - 1, l - 1) - H(l, l));
+                    const double gap = fabs(H(l - 1u, l - 1u) - H(l, l));
                     const double aa = fmax(fabs(H(l, l)), gap), bb = fmin(fabs(H(l, l)), gap);
                     const double sum = aa + ab;
                     if (hl == 0.0 || ba * (ab / sum) <= fmax(DBL_MIN, DBL_EPSILON * (bb * (aa / sum)))) {
-                        H(l, l - 1) = 0.0;
+                        H(l, l - 1u) = 0.0;
                         break;
                     }
                 }
@@ -181,29 +184,33 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
                 --nn;
                 break;
             }
-            y = H(nn - 1, nn - 1);
-            w = H(nn, nn - 1) * H(nn - 1, nn);
-            if (l == nn - 1) { /* two roots found */
+            y = H(nn - 1u, nn - 1u);
+            w = H(nn, nn - 1u) * H(nn - 1u, nn);
+            if (l == nn - 1u) { /* two roots found */
                 p = 0.5 * (y - x);
                 q = p * p + w;
-                z = sqrt(fabs(q));
+                z = sdre_sqrt(fabs(q));
                 x += t;
                 if (q >= 0.0) {
                     z = p + sign_of(z, p);
-                    wr[nn - 1] = wr[nn] = x + z;
+                    wr[nn - 1u] = x + z;
+                    wr[nn] = x + z;
                     if (z != 0.0) {
                         wr[nn] = x - w / z;
                     }
-                    wi[nn - 1] = wi[nn] = 0.0;
+                    wi[nn - 1u] = 0.0;
+                    wi[nn] = 0.0;
                 } else {
-                    wr[nn - 1] = wr[nn] = x + p;
-                    wi[nn - 1] = z;
+                    wr[nn - 1u] = x + p;
+                    wr[nn] = x + p;
+                    wi[nn - 1u] = z;
                     wi[nn] = -z;
                 }
-                if (nn < 2) {
-                    nn = 0;
+                /* l == nn - 1 and l >= 1 here, so nn >= 2: the first branch is not reached. */
+                if (nn < 2u) { /* GCOVR_EXCL_BR_LINE */
+                    nn = 0;  /* GCOVR_EXCL_LINE */
                 } else {
-                    nn -= 2;
+                    nn -= 2u;
                 }
                 break;
             }
@@ -215,20 +222,21 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
                 for (i = 1; i <= nn; ++i) {
                     H(i, i) -= x;
                 }
-                s = fabs(H(nn, nn - 1)) + fabs(H(nn - 1, nn - 2));
-                y = x = 0.75 * s;
+                s = fabs(H(nn, nn - 1u)) + fabs(H(nn - 1u, nn - 2u));
+                x = 0.75 * s;
+                y = x;
                 w = -0.4375 * s * s;
             }
             ++its;
             ++total;
             /* Form shift and look for two consecutive small subdiagonal elements. */
-            for (m = nn - 2; m >= l; --m) {
+            for (m = nn - 2u; m >= l; --m) {
                 z = H(m, m);
                 r = x - z;
                 s = y - z;
-                p = (r * s - w) / H(m + 1, m) + H(m, m + 1);
-                q = H(m + 1, m + 1) - z - r - s;
-                r = H(m + 2, m + 1);
+                p = (r * s - w) / H(m + 1u, m) + H(m, m + 1u);
+                q = H(m + 1u, m + 1u) - z - r - s;
+                r = H(m + 2u, m + 1u);
                 s = fabs(p) + fabs(q) + fabs(r);
                 p /= s;
                 q /= s;
@@ -236,26 +244,26 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
                 if (m == l) {
                     break;
                 }
-                u = fabs(H(m, m - 1)) * (fabs(q) + fabs(r));
-                v = fabs(p) * (fabs(H(m - 1, m - 1)) + fabs(z) + fabs(H(m + 1, m + 1)));
+                u = fabs(H(m, m - 1u)) * (fabs(q) + fabs(r));
+                v = fabs(p) * (fabs(H(m - 1u, m - 1u)) + fabs(z) + fabs(H(m + 1u, m + 1u)));
                 if (u <= DBL_EPSILON * v) {
                     break;
                 }
             }
-            for (i = m + 2; i <= nn; ++i) {
-                H(i, i - 2) = 0.0;
-                if (i != m + 2) {
-                    H(i, i - 3) = 0.0;
+            for (i = m + 2u; i <= nn; ++i) {
+                H(i, i - 2u) = 0.0;
+                if (i != m + 2u) {
+                    H(i, i - 3u) = 0.0;
                 }
             }
             /* Double QR step on rows l..nn and columns m..nn. */
-            for (k = m; k <= nn - 1; ++k) {
+            for (k = m; k <= nn - 1u; ++k) {
                 if (k != m) {
-                    p = H(k, k - 1);
-                    q = H(k + 1, k - 1);
+                    p = H(k, k - 1u);
+                    q = H(k + 1u, k - 1u);
                     r = 0.0;
-                    if (k != nn - 1) {
-                        r = H(k + 2, k - 1);
+                    if (k != nn - 1u) {
+                        r = H(k + 2u, k - 1u);
                     }
                     x = fabs(p) + fabs(q) + fabs(r);
                     if (x != 0.0) {
@@ -264,14 +272,14 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
                         r /= x;
                     }
                 }
-                s = sign_of(sqrt(p * p + q * q + r * r), p);
+                s = sign_of(sdre_sqrt(p * p + q * q + r * r), p);
                 if (s != 0.0) {
                     if (k == m) {
                         if (l != m) {
-                            H(k, k - 1) = -H(k, k - 1);
+                            H(k, k - 1u) = -H(k, k - 1u);
                         }
                     } else {
-                        H(k, k - 1) = -s * x;
+                        H(k, k - 1u) = -s * x;
                     }
                     p += s;
                     x = p / s;
@@ -280,22 +288,22 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
                     q /= p;
                     r /= p;
                     for (j = k; j <= nn; ++j) {
-                        p = H(k, j) + q * H(k + 1, j);
-                        if (k != nn - 1) {
-                            p += r * H(k + 2, j);
-                            H(k + 2, j) -= p * z;
+                        p = H(k, j) + q * H(k + 1u, j);
+                        if (k != nn - 1u) {
+                            p += r * H(k + 2u, j);
+                            H(k + 2u, j) -= p * z;
                         }
-                        H(k + 1, j) -= p * y;
+                        H(k + 1u, j) -= p * y;
                         H(k, j) -= p * x;
                     }
-                    mmin = nn < k + 3 ? nn : k + 3;
+                    mmin = nn < k + 3u ? nn : k + 3u;
                     for (i = l; i <= mmin; ++i) {
-                        p = x * H(i, k) + y * H(i, k + 1);
-                        if (k != nn - 1) {
-                            p += z * H(i, k + 2);
-                            H(i, k + 2) -= p * r;
+                        p = x * H(i, k) + y * H(i, k + 1u);
+                        if (k != nn - 1u) {
+                            p += z * H(i, k + 2u);
+                            H(i, k + 2u) -= p * r;
                         }
-                        H(i, k + 1) -= p * q;
+                        H(i, k + 1u) -= p * q;
                         H(i, k) -= p;
                     }
                 }
@@ -303,12 +311,11 @@ sdre_status sdre_hqr(size_t n, size_t ld, double *h, sdre_complex *eig)
         }
     }
     for (i = 1; i <= n; ++i) {
-        eig[i - 1].re = wr[i];
-        eig[i - 1].im = wi[i];
+        eig[i - 1u].re = wr[i];
+        eig[i - 1u].im = wi[i];
         if (!isfinite(wr[i]) || !isfinite(wi[i])) {
             return SDRE_NO_CONVERGENCE;
         }
     }
     return SDRE_OK;
 }
-#undef H

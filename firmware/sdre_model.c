@@ -1,5 +1,6 @@
 /* The paper's hydraulic model: parameters, flow coefficient, SDC matrices (eqs. 11, 15, 17-18). */
 #include "sdre_model.h"
+#include "sdre_sqrt.h"
 #include "sdre_checks_internal.h"
 
 #include <math.h>
@@ -12,7 +13,7 @@ typedef struct {
     size_t offset;
 } param_entry;
 
-#define PARAM(n, field) { n, offsetof(sdre_model_params, field) }
+#define PARAM(n, field) { (n), offsetof(sdre_model_params, field) }
 static const param_entry k_params[] = {
     PARAM("m", mass_kg),
     PARAM("sigma", viscous_friction_Ns_m),
@@ -33,7 +34,6 @@ static const param_entry k_params[] = {
     PARAM("Ps", supply_pressure_Pa),
     PARAM("dve", ve_zero_substitute_V),
 };
-#undef PARAM
 #define PARAM_COUNT (sizeof k_params / sizeof k_params[0])
 #define PARAM_NAME_MAX 16u /* longest name is 5 characters; bound for the comparison loop */
 
@@ -80,7 +80,9 @@ double *sdre_model_param_field(sdre_model_params *p, size_t index)
 static bool names_equal(const char *a, const char *b)
 {
     size_t i;
-    for (i = 0; i < PARAM_NAME_MAX; ++i) {
+    /* The bound only keeps the loop bounded: b is a table name of at most 5 characters, so a
+     * mismatch or its NUL returns first. */
+    for (i = 0; i < PARAM_NAME_MAX; ++i) { /* GCOVR_EXCL_BR_LINE */
         if (a[i] != b[i]) {
             return false;
         }
@@ -88,7 +90,7 @@ static bool names_equal(const char *a, const char *b)
             return true;
         }
     }
-    return false;
+    return false; /* GCOVR_EXCL_LINE: not reached, see the bound above */
 }
 
 size_t sdre_model_param_find(const char *name)
@@ -185,7 +187,7 @@ sdre_status sdre_model_sdc(const sdre_model_params *p, const double x[SDRE_MODEL
     sdc->a13 = p->piston_area_m2 / p->mass_kg;
     sdc->a15 = -sdre_model_sliding_friction(p, x[SDRE_X_YDOT]) / (p->mass_kg * vt);
     sdc->a31 = -2.0 * p->bulk_modulus_Pa * p->piston_area_m2 / p->chamber_volume_m3;
-    sdc->a35 = 2.0 * p->bulk_modulus_Pa * sdre_model_flow_coefficient(p, vt) * sqrt(headroom_Pa) /
+    sdc->a35 = 2.0 * p->bulk_modulus_Pa * sdre_model_flow_coefficient(p, vt) * sdre_sqrt(headroom_Pa) /
                p->chamber_volume_m3;
     sdc->a44 = -2.0 * p->valve_damping * p->valve_natural_freq_rad_s;
     /* (vt - v_e0)/vt: same cancellation-free form as the flow coefficient. */
@@ -197,16 +199,17 @@ sdre_status sdre_model_sdc(const sdre_model_params *p, const double x[SDRE_MODEL
 void sdre_sdc_to_dense(const sdre_sdc *sdc, double A[SDRE_MODEL_N * SDRE_MODEL_N],
                        double B[SDRE_MODEL_N])
 {
-    memset(A, 0, sizeof(double) * SDRE_MODEL_N * SDRE_MODEL_N);
-    memset(B, 0, sizeof(double) * SDRE_MODEL_N);
-    A[0 * 5 + 0] = sdc->a11;
-    A[0 * 5 + 2] = sdc->a13;
-    A[0 * 5 + 4] = sdc->a15;
-    A[1 * 5 + 0] = 1.0;
-    A[2 * 5 + 0] = sdc->a31;
-    A[2 * 5 + 4] = sdc->a35;
-    A[3 * 5 + 3] = sdc->a44;
-    A[3 * 5 + 4] = sdc->a45;
-    A[4 * 5 + 3] = 1.0;
+    (void)memset(A, 0, sizeof(double) * SDRE_MODEL_N * SDRE_MODEL_N);
+    (void)memset(B, 0, sizeof(double) * SDRE_MODEL_N);
+    /* Row-major: a_rc (1-based, as in the paper) at index 5 (r - 1) + (c - 1). */
+    A[0] = sdc->a11;
+    A[2] = sdc->a13;
+    A[4] = sdc->a15;
+    A[5] = 1.0;
+    A[10] = sdc->a31;
+    A[14] = sdc->a35;
+    A[18] = sdc->a44;
+    A[19] = sdc->a45;
+    A[23] = 1.0;
     B[3] = sdc->b4;
 }

@@ -7,6 +7,7 @@
  * subdiagonal as soon as the factor that introduces it is applied keeps the row of order one.
  * Finally K = k'' Q^T D^-1. */
 #include "sdre_linalg.h"
+#include "sdre_sqrt.h"
 
 #include <float.h>
 #include <math.h>
@@ -34,7 +35,7 @@ static double householder(size_t n, size_t lo, const double *x, double *v, doubl
         v[i] = x[i] / scale;
         norm2 += v[i] * v[i];
     }
-    norm = sqrt(norm2);
+    norm = sdre_sqrt(norm2);
     if (v[lo] < 0.0) {
         norm = -norm;
     }
@@ -85,7 +86,7 @@ static void row_times_shifted(size_t n, const double *hs, double shift, const do
     size_t i, j;
     for (j = 0; j < n; ++j) {
         double sum = -shift * row[j];
-        size_t last = j + 1 < n ? j + 1 : n - 1;
+        size_t last = j + 1u < n ? j + 1u : n - 1u;
         for (i = 0; i <= last; ++i) {
             sum += row[i] * hs[i * SDRE_MAX_N + j];
         }
@@ -107,7 +108,7 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
     double tau, beta, norm = 0.0, floor_value;
     size_t i, j, k, degree;
 
-    if (A == NULL || B == NULL || poles == NULL || K == NULL || n == 0 || n > SDRE_MAX_N ||
+    if (A == NULL || B == NULL || poles == NULL || K == NULL || n == 0u || n > SDRE_MAX_N ||
         !isfinite(controllability_tol) || controllability_tol < 0.0) {
         return SDRE_INVALID_INPUT;
     }
@@ -125,9 +126,9 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
     for (i = 0; i < n; ++i) {
         if (poles[i].im != 0.0) {
             double mag = hypot(poles[i].re, poles[i].im);
-            if (i + 1 >= n || fabs(poles[i].re - poles[i + 1].re) > PLACE_CONJUGATE_TOL * mag ||
-                fabs(poles[i].im + poles[i + 1].im) > PLACE_CONJUGATE_TOL * mag ||
-                poles[i].im == 0.0) {
+            if (i + 1u >= n || fabs(poles[i].re - poles[i + 1u].re) > PLACE_CONJUGATE_TOL * mag ||
+                fabs(poles[i].im + poles[i + 1u].im) > PLACE_CONJUGATE_TOL * mag ||
+                poles[i + 1u].im == 0.0) {
                 return SDRE_INVALID_INPUT;
             }
             ++i;
@@ -135,7 +136,7 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
     }
 
     /* Balance A; B follows the same diagonal similarity. */
-    memset(a, 0, sizeof a);
+    (void)memset(a, 0, sizeof a);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
             a[i * SDRE_MAX_N + j] = A[i * n + j];
@@ -146,20 +147,20 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
         b[i] = B[i] / d[i];
     }
 
-    memset(q, 0, sizeof q);
+    (void)memset(q, 0, sizeof q);
     for (i = 0; i < n; ++i) {
         q[i * SDRE_MAX_N + i] = 1.0;
     }
     /* Reflector 0 turns b into beta e1; then Hessenberg reflectors on rows/cols 1.. keep e1. */
     beta = householder(n, 0, b, v, &tau);
     apply_reflector(n, 0, v, tau, a, q);
-    for (k = 0; k + 2 < n; ++k) {
+    for (k = 0; k + 2u < n; ++k) {
         for (i = 0; i < n; ++i) {
             x[i] = a[i * SDRE_MAX_N + k];
         }
-        (void)householder(n, k + 1, x, v, &tau);
-        apply_reflector(n, k + 1, v, tau, a, q);
-        for (i = k + 2; i < n; ++i) {
+        (void)householder(n, k + 1u, x, v, &tau);
+        apply_reflector(n, k + 1u, v, tau, a, q);
+        for (i = k + 2u; i < n; ++i) {
             a[i * SDRE_MAX_N + k] = 0.0;
         }
     }
@@ -173,12 +174,12 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
             norm += a[i * SDRE_MAX_N + j] * a[i * SDRE_MAX_N + j];
         }
     }
-    floor_value = controllability_tol * sqrt(norm);
+    floor_value = controllability_tol * sdre_sqrt(norm);
     if (!(fabs(beta) > floor_value)) {
         return SDRE_NOT_STABILIZABLE;
     }
-    for (i = 0; i + 1 < n; ++i) {
-        if (!(fabs(a[(i + 1) * SDRE_MAX_N + i]) > floor_value)) {
+    for (i = 0; i + 1u < n; ++i) {
+        if (!(fabs(a[(i + 1u) * SDRE_MAX_N + i]) > floor_value)) {
             return SDRE_NOT_STABILIZABLE;
         }
     }
@@ -187,15 +188,15 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
     for (j = 0; j < n; ++j) {
         row[j] = 0.0;
     }
-    row[n - 1] = 1.0;
+    row[n - 1u] = 1.0;
     degree = 0; /* factors applied so far */
     for (i = 0; i < n; ++i) {
         if (poles[i].im == 0.0) {
             row_times_shifted(n, a, poles[i].re, row, t1);
-            memcpy(row, t1, sizeof(double) * n);
+            (void)memcpy(row, t1, sizeof(double) * n);
             ++degree;
             if (degree < n) {
-                double sub = a[(n - degree) * SDRE_MAX_N + (n - degree - 1)];
+                double sub = a[(n - degree) * SDRE_MAX_N + (n - degree - 1u)];
                 for (j = 0; j < n; ++j) {
                     row[j] /= sub;
                 }
@@ -208,12 +209,12 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
             for (j = 0; j < n; ++j) {
                 row[j] = t2[j] + mag2 * row[j];
             }
-            degree += 2;
+            degree += 2u;
             {
                 size_t step;
-                for (step = degree - 1; step <= degree; ++step) {
+                for (step = degree - 1u; step <= degree; ++step) {
                     if (step < n) {
-                        double sub = a[(n - step) * SDRE_MAX_N + (n - step - 1)];
+                        double sub = a[(n - step) * SDRE_MAX_N + (n - step - 1u)];
                         for (j = 0; j < n; ++j) {
                             row[j] /= sub;
                         }
@@ -234,6 +235,6 @@ sdre_status sdre_place_single_input(size_t n, const double *A, const double *B,
             return SDRE_NO_CONVERGENCE;
         }
     }
-    memcpy(K, kk, sizeof(double) * n);
+    (void)memcpy(K, kk, sizeof(double) * n);
     return SDRE_OK;
 }

@@ -1,5 +1,6 @@
 /* Roots of a real polynomial by Aberth-Ehrlich iteration, started from the Newton polygon. */
 #include "sdre_linalg.h"
+#include "sdre_sqrt.h"
 #include "sdre_complex_ops.h"
 
 #include <float.h>
@@ -14,10 +15,12 @@ static void poly_eval(size_t deg, const double *c, sdre_complex z, sdre_complex 
 {
     sdre_complex v = cx(c[deg], 0.0);
     sdre_complex d = cx(0.0, 0.0);
-    const double az = sqrt(z.re * z.re + z.im * z.im);
+    const double az = sdre_sqrt(z.re * z.re + z.im * z.im);
     double b = fabs(c[deg]);
     size_t k;
-    for (k = deg; k-- > 0;) {
+    k = deg;
+    while (k > 0u) {
+        --k;
         d = cx_add(cx_mul(d, z), v);
         v = cx_add(cx_mul(v, z), cx(c[k], 0.0));
         b = b * az + fabs(c[k]);
@@ -86,27 +89,30 @@ static void newton_polygon_start(size_t deg, const double *c, sdre_complex *root
             continue;
         }
         /* Monotone chain: drop the last point while it lies on or under the new edge. */
-        while (hull_len >= 2) {
-            size_t a = hull[hull_len - 2], b = hull[hull_len - 1];
-            double cross = (double)(b - a) * (logc[k] - logc[a]) -
-                           (double)(k - a) * (logc[b] - logc[a]);
+        while (hull_len >= 2u) {
+            /* cppcheck-suppress uninitvar ; earlier passes wrote hull[0 .. hull_len - 1] */
+            size_t a = hull[hull_len - 2u], b = hull[hull_len - 1u];
+            double cross = ((double)b - (double)a) * (logc[k] - logc[a]) -
+                           ((double)k - (double)a) * (logc[b] - logc[a]);
             if (cross >= 0.0) {
                 --hull_len;
             } else {
                 break;
             }
         }
-        hull[hull_len++] = k;
+        hull[hull_len] = k;
+        ++hull_len;
     }
-    for (h = 0; h + 1 < hull_len; ++h) {
-        const size_t i = hull[h], j = hull[h + 1];
+    for (h = 0; h + 1u < hull_len; ++h) {
+        const size_t i = hull[h], j = hull[h + 1u];
         const size_t count = j - i;
         const double radius = rough_exp2((logc[i] - logc[j]) / (double)count);
         sdre_complex z = cx_scale(k_start_phase[i], radius);
         size_t m;
         for (m = 0; m < count && placed < deg; ++m) {
-            roots[placed++] = z;
-            z = cx_mul(z, k_root_of_unity[count - 1]);
+            roots[placed] = z;
+            ++placed;
+            z = cx_mul(z, k_root_of_unity[count - 1u]);
         }
     }
 }
@@ -118,11 +124,12 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
     bool polish[SDRE_POLY_MAX_DEGREE];
     unsigned sweep;
     size_t k;
+    bool start_warm = warm; /* cleared when a given root is not finite */
 
     if (iterations != NULL) {
         *iterations = 0;
     }
-    if (c == NULL || roots == NULL || deg == 0 || deg > SDRE_POLY_MAX_DEGREE) {
+    if (c == NULL || roots == NULL || deg == 0u || deg > SDRE_POLY_MAX_DEGREE) {
         return SDRE_INVALID_INPUT;
     }
     for (k = 0; k <= deg; ++k) {
@@ -133,14 +140,14 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
     if (c[deg] == 0.0 || c[0] == 0.0) {
         return SDRE_INVALID_INPUT;
     }
-    if (warm) {
+    if (start_warm) {
         for (k = 0; k < deg; ++k) {
             if (!isfinite(roots[k].re) || !isfinite(roots[k].im)) {
-                warm = false;
+                start_warm = false;
             }
         }
     }
-    if (!warm) {
+    if (!start_warm) {
         newton_polygon_start(deg, c, roots);
     }
     for (k = 0; k < deg; ++k) {
@@ -195,7 +202,7 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
         if (iterations != NULL) {
             *iterations = sweep;
         }
-        if (pending == 0) {
+        if (pending == 0u) {
             for (i = 0; i < deg; ++i) {
                 sdre_complex p, dp, step;
                 double bound;

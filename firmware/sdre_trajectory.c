@@ -95,7 +95,7 @@ sdre_status sdre_trajectory_sine_eval(const sdre_trajectory_sine *sine, double t
             return SDRE_INVALID_INPUT;
         }
     }
-    memcpy(out->y, y, sizeof(y));
+    (void)memcpy(out->y, y, sizeof(y));
     return SDRE_OK;
 }
 
@@ -163,7 +163,7 @@ static double sample_at(const sdre_trajectory_table *tb, ptrdiff_t j)
 
 static void constant_reference(double y0, sdre_flat_reference *out)
 {
-    memset(out, 0, sizeof(*out));
+    (void)memset(out, 0, sizeof(*out));
     out->y[0] = y0;
 }
 
@@ -183,7 +183,7 @@ sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, dou
     dt = tb->sample_period_s;
     h = s->half_width_s;
     n_half = s->half_width_samples;
-    last_index = (ptrdiff_t)(tb->count - 1u);
+    last_index = (ptrdiff_t)tb->count - 1;
     x = (time_s - tb->time_s[0]) / dt; /* time in samples from t_0 */
 
     /* Outside the reach of the kernel the extension is exactly constant. */
@@ -204,7 +204,7 @@ sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, dou
     slope = (sample_at(tb, j_lo) - sample_at(tb, j_lo - 1)) / dt;
     line = sample_at(tb, j_lo) + slope * ((x - (double)j_lo) * dt);
 
-    memset(acc, 0, sizeof(acc));
+    (void)memset(acc, 0, sizeof(acc));
     /* Knots outside the table carry no kink (constant extension). */
     j_first = j_lo > 0 ? j_lo : 0;
     j_last = j_hi < last_index ? j_hi : last_index;

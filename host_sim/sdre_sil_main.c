@@ -40,6 +40,11 @@ int main(int argc, char **argv)
         return (int)SDRE_SIL_RUN_COMPLETED;
     }
     status = sdre_sil_run(&options, &hooks, &result, message, sizeof(message));
+    if (result.campaign.enabled) {
+        /* a soak's memory: the peak resident set must not grow after the first third */
+        fprintf(stderr, "sdre-sil: max RSS %ld KiB after 1/3 of the ticks, %ld KiB at the end\n",
+                result.max_rss_third_kib, result.max_rss_end_kib);
+    }
     if (status != SDRE_SIL_RUN_COMPLETED) {
         fprintf(stderr, "sdre-sil: %s\n", message);
     }

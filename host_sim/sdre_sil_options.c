@@ -276,8 +276,12 @@ static sdre_sil_option_status set_metrics(sdre_sil_options *o, const char *v, ch
 static bool parse_fault(sdre_sim_rig_config *rig, const char *arg)
 {
     static const char *const channels[] = {"position", "pressure_a", "pressure_b", "spool",
-                                           "read", "write"};
-    static const char *const kinds[] = {"none", "stuck", "nan", "fixed", "offset", "dropout"};
+                                           "read",     "write",      "valve",      "setpoint",
+                                           "clock"};
+    static const char *const kinds[] = {"none",   "stuck",   "nan",  "fixed",
+                                        "offset", "dropout", "drift"};
+    const size_t nchannels = sizeof(channels) / sizeof(channels[0]);
+    const size_t nkinds = sizeof(kinds) / sizeof(kinds[0]);
     char buf[256];
     char *field[5] = {NULL, NULL, NULL, NULL, NULL};
     size_t nfield = 0, i;
@@ -301,16 +305,21 @@ static bool parse_fault(sdre_sim_rig_config *rig, const char *arg)
     if (nfield < 3u || strchr(p, ':') != NULL) {
         return false;
     }
-    for (i = 0; i < 6u; ++i) {
+    for (i = 0; i < nchannels; ++i) {
         if (strcmp(field[0], channels[i]) == 0) {
-            slot = i < 4u ? &rig->fault[i] : (i == 4u ? &rig->read_fault : &rig->write_fault);
+            sdre_sim_fault *const slots[] = {&rig->fault[0],    &rig->fault[1],
+                                             &rig->fault[2],    &rig->fault[3],
+                                             &rig->read_fault,  &rig->write_fault,
+                                             &rig->valve_fault, &rig->setpoint_fault,
+                                             &rig->clock_fault};
+            slot = slots[i];
         }
     }
     if (slot == NULL) {
         return false;
     }
     f.kind = SDRE_SIM_FAULT_NONE;
-    for (i = 1; i < 6u; ++i) {
+    for (i = 1; i < nkinds; ++i) {
         if (strcmp(field[1], kinds[i]) == 0) {
             f.kind = (sdre_sim_fault_kind)i;
         }
@@ -332,6 +341,29 @@ static sdre_sil_option_status set_fault(sdre_sil_options *o, const char *v, char
     if (!parse_fault(&o->sil.rig, v)) {
         REFUSE("bad fault '%s' (CH:KIND:START[:END[:VALUE]])", v);
     }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_fault_campaign(sdre_sil_options *o, const char *v,
+                                                 char *message, size_t message_len)
+{
+    unsigned long long seed;
+    if (!parse_u64(v, &seed)) {
+        REFUSE("bad fault campaign seed '%s'", v);
+    }
+    o->sil.fault_campaign = true;
+    o->sil.fault_campaign_seed = (uint64_t)seed;
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_frozen_ticks(sdre_sil_options *o, const char *v, char *message,
+                                               size_t message_len)
+{
+    unsigned long long n;
+    if (!parse_u64(v, &n) || n > 1000000u) {
+        REFUSE("bad frozen ticks '%s' (0..1000000)", v);
+    }
+    o->sil.controller.frozen_ticks = (uint32_t)n;
     return SDRE_SIL_OPTION_SET;
 }
 
@@ -448,9 +480,23 @@ static const sdre_sil_option option_table[] = {
      set_metrics},
     {"fault", SDRE_SIL_ARG_TEXT, "CH:KIND:START[:END[:VALUE]]", true,
      "inject a fault (repeatable); CH: position,\n"
-     "pressure_a, pressure_b, spool, read, write; KIND: stuck,\n"
-     "nan, fixed, offset (VALUE in V), dropout",
+     "pressure_a, pressure_b, spool (sensors), read, write\n"
+     "(HAL), valve (its input), setpoint, clock; KIND: stuck,\n"
+     "nan, fixed, offset (VALUE in V), drift (VALUE in V/s),\n"
+     "dropout; valve: fixed/offset (V); setpoint: nan, offset\n"
+     "(VALUE in m); clock: any kind repeats the last time\n"
+     "(docs/faults.md)",
      set_fault},
+    {"fault-campaign", SDRE_SIL_ARG_COUNT, "SEED", false,
+     "inject faults of every detector's kind at random\n"
+     "times from SEED, remove and reset each (soak runs;\n"
+     "docs/faults.md)",
+     set_fault_campaign},
+    {"frozen-ticks", SDRE_SIL_ARG_COUNT, "N", false,
+     "ticks without a change of half an LSB before a\n"
+     "reading counts as frozen (default 100; 0 disables:\n"
+     "needed with --noise off at rest)",
+     set_frozen_ticks},
     {"estop", SDRE_SIL_ARG_TEXT, "START[:END]", false,
      "press the E-stop from START (s) until END", set_estop},
     {"quiet", SDRE_SIL_ARG_FLAG, NULL, false, "no table on stdout", set_quiet},

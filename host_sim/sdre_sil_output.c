@@ -279,6 +279,20 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     list[n++] = count("fault_ticks", m->fault_ticks);
     list[n++] = count("saturated_ticks", m->saturated_ticks);
     list[n++] = count("faults", m->faults);
+    list[n++] = number("first_fault_s", m->first_fault_s);
+    list[n] = text("fault_names", r->fault_names_text);
+    list[n].kind = SDRE_SIL_VALUE_NAMES;
+    list[n].names = r->fault_names;
+    list[n++].name_count = r->fault_name_count;
+    list[n++] = count("nonfinite_commands", m->nonfinite_commands);
+    list[n++] = flag("fault_campaign", r->campaign.enabled);
+    list[n++] = count("campaign_injected", r->campaign.injected);
+    list[n++] = count("campaign_detected", r->campaign.detected_count);
+    list[n++] = count("campaign_missed", r->campaign.missed);
+    list[n++] = count("campaign_false_alarms", r->campaign.false_alarms);
+    list[n++] = count("campaign_resets", r->campaign.resets);
+    list[n++] = count("campaign_resets_refused", r->campaign.resets_refused);
+    list[n++] = count("campaign_forced_clears", r->campaign.forced_clears);
     list[n++] = count("ticks", m->ticks);
     list[n++] = flag("completed", r->outcome == SDRE_SIM_SIL_COMPLETED);
     list[n++] = number("sim_seconds", m->sim_seconds);
@@ -309,6 +323,15 @@ void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t co
         case SDRE_SIL_VALUE_BOOL:
             fprintf(f, "  \"%s\": %s%s\n", m->key, m->flag ? "true" : "false", sep);
             break;
+        case SDRE_SIL_VALUE_NAMES: {
+            size_t k;
+            fprintf(f, "  \"%s\": [", m->key);
+            for (k = 0; k < m->name_count; ++k) {
+                fprintf(f, "%s\"%s\"", k > 0u ? ", " : "", m->names[k]);
+            }
+            fprintf(f, "]%s\n", sep);
+            break;
+        }
         case SDRE_SIL_VALUE_TEXT:
         default:
             fprintf(f, "  \"%s\": \"%s\"%s\n", m->key, m->text, sep);
@@ -376,6 +399,26 @@ void sdre_sil_table_print(const sdre_sil_options *o, const sdre_sil_result *r,
          (unsigned)m->fault_ticks, (unsigned)m->faults);
     emit(print, user, "  %-30s %12u (command at a DAC limit)\n", "saturated ticks",
          (unsigned)m->saturated_ticks);
+    if (r->fault_name_count > 0u) {
+        emit(print, user, "  %-30s %12.6g s (%s)\n", "first fault", m->first_fault_s,
+             r->fault_names_text);
+    }
+    if (r->campaign.enabled) {
+        const sdre_sim_campaign *c = &r->campaign;
+        size_t k;
+        emit(print, user,
+             "\nfault campaign: %u injected, %u detected, %u missed, %u false alarms, %u resets "
+             "(%u refused, %u forced clears)\n",
+             (unsigned)c->injected, (unsigned)c->detected_count, (unsigned)c->missed,
+             (unsigned)c->false_alarms, (unsigned)c->resets, (unsigned)c->resets_refused,
+             (unsigned)c->forced_clears);
+        emit(print, user, "  %-20s %8s %14s\n", "kind", "count", "max latency (s)");
+        for (k = 0; k < (size_t)SDRE_SIM_CAMPAIGN_KIND_COUNT; ++k) {
+            emit(print, user, "  %-20s %8u %14.4f%s\n",
+                 sdre_sim_campaign_kind_name((sdre_sim_campaign_kind)k), (unsigned)c->per_kind[k],
+                 c->max_latency_s[k], (c->missed_kinds & (1u << k)) != 0u ? "  MISSED" : "");
+        }
+    }
     emit(print, user, "\nspeed-up over real time: %.0fx (%.3f s simulated in %.4f s wall",
          r->speed_up, m->sim_seconds, m->wall_seconds);
     if (o->log_path[0] != '\0') {

@@ -39,7 +39,9 @@ typedef enum sdre_sil_value_kind {
     SDRE_SIL_VALUE_NUMBER = 0, /**< a real; NaN when it does not apply (JSON null) */
     SDRE_SIL_VALUE_COUNT = 1,  /**< a non-negative integer */
     SDRE_SIL_VALUE_BOOL = 2,   /**< true or false */
-    SDRE_SIL_VALUE_TEXT = 3    /**< a word */
+    SDRE_SIL_VALUE_TEXT = 3,   /**< a word */
+    SDRE_SIL_VALUE_NAMES = 4   /**< a list of words (JSON array); text holds them
+                                    comma-separated as well */
 } sdre_sil_value_kind;
 
 /** One metric. */
@@ -49,14 +51,18 @@ typedef struct sdre_sil_metric {
     double number;               /**< NUMBER */
     unsigned long long count;    /**< COUNT */
     bool flag;                   /**< BOOL */
-    const char *text;            /**< TEXT (static storage) */
+    const char *text;            /**< TEXT (static storage); NAMES comma-separated */
+    const char *const *names;    /**< NAMES: the words */
+    size_t name_count;           /**< NAMES: how many */
 } sdre_sil_metric;
 
 /** Entries of sdre_sil_metrics_list(). */
-#define SDRE_SIL_METRIC_COUNT 36u
+#define SDRE_SIL_METRIC_COUNT 47u
 
 /** @brief The metrics of @p r, in the order of the JSON file: the settings that shaped the run,
- *         then the paper's metrics, the bound, the counters and the timing. */
+ *         then the paper's metrics, the bound, the counters, the faults (first_fault_s: time of
+ *         the first latched fault, null when none; fault_names: every bit latched during the
+ *         run), the fault campaign's results and the timing. */
 void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_SIL_METRIC_COUNT]);
 
 /** @brief @p list as a JSON object to @p f (non-finite numbers as null). */

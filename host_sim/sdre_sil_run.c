@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "sdre.h"
 #include "sdre_sil_output.h"
@@ -95,15 +96,28 @@ fail:
     return false;
 }
 
-/* The log first (its time is measured alone), then the caller's observer. */
+/* The log first (its time is measured alone), then the caller's observer; on a soak (a fault
+ * campaign) the peak resident set once a third of the ticks have run. */
 typedef struct tick_fanout {
     sdre_sil_log *log;
     const sdre_sil_hooks *hooks;
+    unsigned long long ticks;       /* ticks seen */
+    unsigned long long third_tick;  /* sample the resident set here (0: never) */
+    long max_rss_third_kib;
 } tick_fanout;
+
+static long max_rss_kib(void)
+{
+    struct rusage usage;
+    return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0L;
+}
 
 static void fan_out(void *user, const sdre_sim_tick *tick)
 {
-    const tick_fanout *fo = (const tick_fanout *)user;
+    tick_fanout *fo = (tick_fanout *)user;
+    if (++fo->ticks == fo->third_tick) {
+        fo->max_rss_third_kib = max_rss_kib();
+    }
     if (fo->log != NULL) {
         sdre_sil_log_tick(fo->log, tick);
     }
@@ -222,7 +236,10 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     size_t traj_n = 0;
     sdre_sil_run_status status;
     double t0, wall;
-    const bool observed = o->log_path[0] != '\0' || (hooks != NULL && hooks->on_tick != NULL);
+    const bool observed = o->log_path[0] != '\0' || (hooks != NULL && hooks->on_tick != NULL) ||
+                          o->sil.fault_campaign;
+    uint32_t bits;
+    size_t i;
 
     memset(result, 0, sizeof(*result));
     *cfg = o->sil;
@@ -266,6 +283,11 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     }
     fanout.log = log.f != NULL ? &log : NULL;
     fanout.hooks = hooks;
+    fanout.ticks = 0u;
+    fanout.third_tick =
+        o->sil.fault_campaign ? (unsigned long long)floor(cfg->duration_s / cfg->rig.tick_s / 3.0)
+                              : 0u;
+    fanout.max_rss_third_kib = 0;
 
     t0 = sdre_sil_now_s();
     result->outcome = sdre_sim_sil_run(cfg, work, observed ? fan_out : NULL, &fanout,
@@ -275,7 +297,26 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     }
     wall = sdre_sil_now_s() - t0;
     result->controller_init_status = work->init_status;
+    result->campaign = work->campaign;
     free(work);
+    if (o->sil.fault_campaign) {
+        result->max_rss_third_kib = fanout.max_rss_third_kib;
+        result->max_rss_end_kib = max_rss_kib();
+    }
+    /* the names of every fault latched during the run */
+    bits = result->metrics.faults_seen;
+    result->fault_name_count = 0u;
+    result->fault_names_text[0] = '\0';
+    for (i = 0; i < SDRE_FAULT_COUNT; ++i) {
+        if ((bits & (1u << i)) != 0u) {
+            const char *name = sdre_fault_name(1u << i);
+            result->fault_names[result->fault_name_count++] = name;
+            if (result->fault_name_count > 1u) {
+                strcat(result->fault_names_text, ",");
+            }
+            strcat(result->fault_names_text, name);
+        }
+    }
     free(traj_t);
     free(traj_y);
     cfg->reference.trajectory.time_s = NULL;

@@ -54,6 +54,14 @@ typedef struct sdre_sil_result {
     double log_seconds;             /**< host time spent writing the log (s) */
     double speed_up;                /**< simulated over wall time (-) */
     double speed_up_without_log;    /**< the same without the log's time (-) */
+    const char *fault_names[SDRE_FAULT_COUNT]; /**< names (sdre_fault_name()) of the bits of
+                                                    metrics.faults_seen, lowest bit first */
+    size_t fault_name_count;        /**< entries of fault_names */
+    char fault_names_text[SDRE_FAULT_COUNT * 24u]; /**< the same, comma-separated */
+    sdre_sim_campaign campaign;     /**< the fault campaign's results (enabled false: none) */
+    long max_rss_third_kib;         /**< the process's peak resident set (getrusage ru_maxrss,
+                                         KiB) after a third of the ticks; 0 when not sampled */
+    long max_rss_end_kib;           /**< the same at the end of the run */
 } sdre_sil_result;
 
 /**

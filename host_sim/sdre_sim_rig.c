@@ -70,6 +70,7 @@ bool sdre_sim_rig_init(sdre_sim_rig *rig, const sdre_sim_rig_config *cfg)
     }
     rig->read_fault = cfg->read_fault;
     rig->write_fault = cfg->write_fault;
+    rig->valve_fault = cfg->valve_fault;
     return true;
 }
 
@@ -112,6 +113,11 @@ static bool fault_active(const sdre_sim_fault *f, double t)
     return f->kind != SDRE_SIM_FAULT_NONE && t >= f->start_s && t < f->end_s;
 }
 
+bool sdre_sim_fault_active(const sdre_sim_fault *f, double t_s)
+{
+    return fault_active(f, t_s);
+}
+
 void sdre_sim_rig_inject(sdre_sim_rig *rig, sdre_sim_channel ch, sdre_sim_fault_kind kind,
                          double start_s, double end_s, double value_V)
 {
@@ -150,6 +156,8 @@ static double read_channel(sdre_sim_rig *rig, sdre_sim_channel ch, double value_
         return sdre_sim_adc_convert(&rig->cfg, f->value_V);
     case SDRE_SIM_FAULT_OFFSET:
         return sdre_sim_adc_convert(&rig->cfg, volts + f->value_V);
+    case SDRE_SIM_FAULT_DRIFT:
+        return sdre_sim_adc_convert(&rig->cfg, volts + f->value_V * (rig->time_s - f->start_s));
     case SDRE_SIM_FAULT_DROPOUT:
         *dropped = true;
         return (double)NAN;
@@ -224,7 +232,12 @@ bool sdre_sim_rig_estop(const sdre_sim_rig *rig)
 
 double sdre_sim_rig_valve_input_V(const sdre_sim_rig *rig)
 {
-    return (rig->valve_enable && !sdre_sim_rig_estop(rig)) ? rig->dac_V : 0.0;
+    const double v = (rig->valve_enable && !sdre_sim_rig_estop(rig)) ? rig->dac_V : 0.0;
+    if (fault_active(&rig->valve_fault, rig->time_s)) {
+        return rig->valve_fault.kind == SDRE_SIM_FAULT_OFFSET ? v + rig->valve_fault.value_V
+                                                              : rig->valve_fault.value_V;
+    }
+    return v;
 }
 
 void sdre_sim_rig_advance(sdre_sim_rig *rig)

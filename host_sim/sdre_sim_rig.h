@@ -50,7 +50,9 @@ typedef enum sdre_sim_fault_kind {
     SDRE_SIM_FAULT_NAN = 2,     /**< reading NaN (a broken conversion result) */
     SDRE_SIM_FAULT_FIXED = 3,   /**< sensor output forced to value_V (open wire, rail), then ADC */
     SDRE_SIM_FAULT_OFFSET = 4,  /**< sensor output shifted by value_V (drift), then ADC */
-    SDRE_SIM_FAULT_DROPOUT = 5  /**< no conversion: read_inputs returns SDRE_HAL_IO_ERROR */
+    SDRE_SIM_FAULT_DROPOUT = 5, /**< no conversion: read_inputs returns SDRE_HAL_IO_ERROR */
+    SDRE_SIM_FAULT_DRIFT = 6    /**< sensor output shifted by value_V x (t - start_s) (V/s), then
+                                     ADC: a drift growing from the fault's start */
 } sdre_sim_fault_kind;
 
 /** One fault, active for start_s <= t < end_s (rig time). */
@@ -58,7 +60,8 @@ typedef struct sdre_sim_fault {
     sdre_sim_fault_kind kind;
     double start_s;  /**< (s) */
     double end_s;    /**< (s), INFINITY for a permanent fault */
-    double value_V;  /**< for FIXED and OFFSET (V) */
+    double value_V;  /**< for FIXED and OFFSET (V), DRIFT (V/s); for the valve, the setpoint
+                          and the clock see sdre_sim_rig_config */
 } sdre_sim_fault;
 
 /** Transducer model of one channel: volts = offset_V + scale_V_per_SI * value. */
@@ -88,6 +91,15 @@ typedef struct sdre_sim_rig_config {
     sdre_sim_fault read_fault;                  /**< HAL-level read fault (see sdre_sim_rig) */
     sdre_sim_fault write_fault;                 /**< HAL-level write fault */
     sdre_sim_fault estop;                       /**< E-stop pressed while active (any kind) */
+    sdre_sim_fault valve_fault;                 /**< the valve's input while active: FIXED
+                                                     forces it to value_V (a dead amplifier at
+                                                     0 V, a jammed one), OFFSET adds value_V */
+    sdre_sim_fault setpoint_fault;              /**< the controller's setpoint while active
+                                                     (sdre_sim_sil_run()): NAN makes it NaN,
+                                                     OFFSET adds value_V metres to its position
+                                                     (a reference step) */
+    sdre_sim_fault clock_fault;                 /**< while active (any kind) the controller is
+                                                     given the previous tick's time again */
 } sdre_sim_rig_config;
 
 /** Rig state. Caller-owned; the HAL context is a pointer to it. */
@@ -106,6 +118,7 @@ typedef struct sdre_sim_rig {
                                                       any other kind -> SDRE_HAL_OVERRUN */
     sdre_sim_fault write_fault;                  /**< HAL-level: any kind -> write fails
                                                       (SDRE_HAL_IO_ERROR), outputs not latched */
+    sdre_sim_fault valve_fault;                  /**< the valve's input (cfg.valve_fault) */
     double last_good_V[SDRE_SIM_CH_COUNT];       /**< last healthy conversion (for STUCK) */
     sdre_hal_inputs last_inputs;                 /**< what the last read returned */
     uint32_t reads;                              /**< read_inputs calls */
@@ -132,11 +145,15 @@ const sdre_hal_ops *sdre_sim_rig_ops(void);
 void sdre_sim_rig_advance(sdre_sim_rig *rig);
 
 /** @brief The voltage the valve amplifier passes on now: the DAC output when enabled and the
- *         E-stop is released, else 0 V. */
+ *         E-stop is released, else 0 V; an active valve fault forces (FIXED) or shifts (OFFSET)
+ *         it. */
 double sdre_sim_rig_valve_input_V(const sdre_sim_rig *rig);
 
 /** @brief true while the E-stop is pressed (by estop_pressed or the schedule). */
 bool sdre_sim_rig_estop(const sdre_sim_rig *rig);
+
+/** @brief Whether @p f is active at rig time @p t_s (start_s <= t < end_s, kind not NONE). */
+bool sdre_sim_fault_active(const sdre_sim_fault *f, double t_s);
 
 /** @brief Inject (or with SDRE_SIM_FAULT_NONE clear) a fault on channel @p ch. */
 void sdre_sim_rig_inject(sdre_sim_rig *rig, sdre_sim_channel ch, sdre_sim_fault_kind kind,

@@ -195,12 +195,15 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     sdre_sim_sil_outcome outcome = SDRE_SIM_SIL_COMPLETED;
     const double w = two_pi * cfg->reference.sine.frequency_hz;
     const double tick = cfg->rig.tick_s;
+    double last_controller_time_s = 0.0;
 
     memset(metrics, 0, sizeof(*metrics));
     memset(&fit, 0, sizeof(fit));
     memset(&report, 0, sizeof(report));
     metrics->phase_lag_s = (double)NAN;
     metrics->amplitude_error_m = (double)NAN;
+    metrics->first_fault_s = (double)NAN;
+    memset(&work->campaign, 0, sizeof work->campaign);
     if (!sdre_sim_rig_init(&work->rig, &cfg->rig) || !isfinite(cfg->duration_s) ||
         !(cfg->duration_s > 0.0) || cfg->duration_s / tick > 4.0e9) {
         return SDRE_SIM_SIL_BAD_CONFIG;
@@ -211,6 +214,9 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     }
     sdre_sim_rig_hal(&work->rig, &hal);
     nticks = (uint32_t)floor(cfg->duration_s / tick + 0.5);
+    if (cfg->fault_campaign) {
+        sdre_sim_campaign_start(&work->campaign, cfg->fault_campaign_seed, 0.0);
+    }
 
     for (k = 0; k < nticks; ++k) {
         const double t = work->rig.time_s;
@@ -219,12 +225,33 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
         sdre_sim_tick rec;
         double true_state[SDRE_MODEL_N];
         sdre_tick_outcome out;
+        double controller_time_s;
 
+        sdre_sim_campaign_before(&work->campaign, &work->rig, t);
         sdre_sim_reference_target(&cfg->reference, t, &cursor, &sp);
         sdre_sim_reference_eval(&cfg->reference, t, &cursor, &demand);
+        if (sdre_sim_fault_active(&work->rig.cfg.setpoint_fault, t)) {
+            if (work->rig.cfg.setpoint_fault.kind == SDRE_SIM_FAULT_OFFSET) {
+                demand.position_m += work->rig.cfg.setpoint_fault.value_V; /* metres */
+            } else {
+                demand.position_m = (double)NAN;
+            }
+        }
+        /* a stuck clock hands the controller the previous tick's time again */
+        if (k > 0u && sdre_sim_fault_active(&work->rig.cfg.clock_fault, t)) {
+            controller_time_s = last_controller_time_s;
+        } else {
+            controller_time_s = t;
+        }
+        last_controller_time_s = controller_time_s;
         memcpy(true_state, work->rig.plant.x, sizeof(true_state));
-        out = sdre_controller_step(&work->controller, &hal, t, &demand, &report);
+        out = sdre_controller_step(&work->controller, &hal, controller_time_s, &demand, &report);
         metrics->ticks = k + 1u;
+        if (report.faults != 0u && isnan(metrics->first_fault_s)) {
+            metrics->first_fault_s = t;
+        }
+        metrics->faults_seen |= report.faults;
+        sdre_sim_campaign_after(&work->campaign, &work->controller, t, report.faults);
 
         if (on_tick != NULL) {
             rec.time_s = t;
@@ -286,6 +313,7 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     metrics->fault_ticks = work->controller.fault_ticks;
     metrics->saturated_ticks = work->controller.saturated_ticks;
     metrics->faults = work->controller.faults_latched;
+    metrics->nonfinite_commands = work->rig.nonfinite_commands;
     if (metrics->window_ticks > 0u) {
         metrics->rms_error_m = sqrt(sum_sq / (double)metrics->window_ticks);
         metrics->p2p_error_m = (y_max - y_min) - (yd_max - yd_min);

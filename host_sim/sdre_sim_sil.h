@@ -11,6 +11,7 @@
 #include <stdbool.h>
 #include "sdre_controller.h"
 #include "sdre_sim_rig.h"
+#include "sdre_sim_campaign.h"
 #include "sdre_trajectory.h"
 
 #ifdef __cplusplus
@@ -92,6 +93,8 @@ typedef struct sdre_sim_sil_config {
     sdre_sim_reference reference;
     double duration_s;                  /**< simulated time (s) */
     double metrics_start_s;             /**< metrics use t >= this (s) */
+    bool fault_campaign;                /**< run a fault campaign (sdre_sim_campaign.h) */
+    uint64_t fault_campaign_seed;       /**< its seed */
 } sdre_sim_sil_config;
 
 /** Metrics over the window t >= metrics_start_s (error = true plant y - y_d). */
@@ -114,6 +117,11 @@ typedef struct sdre_sim_metrics {
     uint32_t faults;            /**< latched fault bits at the end */
     uint32_t ticks;             /**< ticks run */
     uint32_t window_ticks;      /**< ticks inside the metrics window */
+    double first_fault_s;       /**< time of the first tick that ended with a fault latched
+                                     (s); NaN when none did */
+    uint32_t faults_seen;       /**< every fault bit latched at some tick of the run (resets
+                                     included) */
+    uint32_t nonfinite_commands; /**< commands the rig received that were not finite */
     double sim_seconds;         /**< simulated time (s) */
     double wall_seconds;        /**< host time of the run (s), filled by the caller's clock */
 } sdre_sim_metrics;
@@ -130,6 +138,7 @@ typedef struct sdre_sim_sil {
     sdre_controller controller;
     sdre_sim_rig rig;
     sdre_status init_status;           /**< of sdre_controller_init() */
+    sdre_sim_campaign campaign;        /**< the fault campaign and its results */
 } sdre_sim_sil;
 
 /**

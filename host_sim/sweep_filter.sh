@@ -86,8 +86,9 @@ if [ "$mode" = floor ]; then
   echo "| q (r = 1) | static error (mm) | spool ve (V) | command u (V) | k_ve | k_pl (V/Pa) | P_L (bar) |"
   echo "|---|---|---|---|---|---|---|"
   for q in ${SWEEP_QS:-5e5 1e6 2e6}; do
-    "$sil" --quiet --trajectory "$tmp/hold.csv" --noise off --q "$q" --r 1 --log "$tmp/hold_log.csv" \
-      "$@" || {
+    # noise off and at rest: no reading toggles, so the frozen-reading check is off
+    "$sil" --quiet --trajectory "$tmp/hold.csv" --noise off --frozen-ticks 0 --q "$q" --r 1 \
+      --log "$tmp/hold_log.csv" "$@" || {
       echo "sweep_filter: sdre-sil failed at q = $q" >&2
       exit 1
     }

@@ -14,8 +14,10 @@ set(CMAKE_OBJDUMP ${SDRE_CROSS_PREFIX}objdump CACHE FILEPATH "Disassembler")
 set(CMAKE_NM ${SDRE_CROSS_PREFIX}nm CACHE FILEPATH "Symbol lister")
 set(CMAKE_SIZE ${SDRE_CROSS_PREFIX}size CACHE FILEPATH "Section sizes")
 
-set(CMAKE_C_FLAGS_INIT "-mcpu=750 -mhard-float")
-set(CMAKE_CXX_FLAGS_INIT "-mcpu=750 -mhard-float")
+# The 750 has no fsqrt: the core's square root is its own portable one (firmware/sdre_sqrt.h,
+# exact to the bit against the C library, half of glibc's software sqrt; docs/wcet.md).
+set(CMAKE_C_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT")
+set(CMAKE_CXX_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT")
 # -O2 for Release: the core must fit the board's 64 KiB text budget (tools/footprint); -O3's
 # inlining and unrolling cost about a tenth more text for little speed on the 750. Floating-point
 # results are the same (no contraction, no fast-math at either level).

@@ -33,8 +33,14 @@
  * sqrt(P_s - |P_L|) / A_p stays above cfg.plausibility_speed_m_s while the estimated ydot stays
  * below cfg.plausibility_ratio of it for cfg.plausibility_ticks ticks. (A piston that is really
  * blocked builds pressure to P_s within milliseconds, which closes the flow and the check.)
- * While any fault is latched the valve is commanded to its safe value (spool centred, no flow)
- * and nothing measured reaches the gain or the DAC. E-stop also drops the valve enable.
+ * Further detectors (docs/faults.md): a reading that stops changing by half an LSB (frozen), the
+ * position reading's motion against the motion the flow implies (residual: a jump or a drift),
+ * and limits on position, following error, load pressure and command, each with a configurable
+ * sdre_fault_action. While a fault whose action is SDRE_ACTION_SAFE or SDRE_ACTION_VALVE_OFF is
+ * latched the valve is commanded to its safe value (spool centred, no flow) and nothing measured
+ * reaches the gain or the DAC; E-stop also drops the valve enable. sdre_controller_reset() clears
+ * the faults whose cause has gone and starts the start-up sequence again (hold the measured
+ * position, then approach the setpoint without a jump).
  */
 #ifndef SDRE_CONTROLLER_H
 #define SDRE_CONTROLLER_H
@@ -63,13 +69,100 @@ enum {
     SDRE_FAULT_HAL_WRITE = 1u << 5,       /**< backend could not write */
     SDRE_FAULT_OVERRUN = 1u << 6,         /**< real-time frame overrun */
     SDRE_FAULT_ESTOP = 1u << 7,           /**< E-stop pressed */
-    SDRE_FAULT_STROKE_LIMIT = 1u << 8,    /**< |y| beyond the soft stroke limit */
-    SDRE_FAULT_TIME = 1u << 9,            /**< time not finite or not increasing */
-    SDRE_FAULT_SETPOINT = 1u << 10,       /**< setpoint not finite or outside the stroke limit */
-    SDRE_FAULT_COMMAND = 1u << 11,        /**< the control law produced a non-finite command */
-    SDRE_FAULT_POSITION_PLAUSIBILITY = 1u << 12 /**< the valve passes flow but the position does
-                                                     not move: a frozen position transducer */
+    SDRE_FAULT_STROKE_LIMIT = 0x100u,    /**< |y| beyond the soft stroke limit */
+    SDRE_FAULT_TIME = 0x200u,            /**< time not finite or not increasing */
+    SDRE_FAULT_SETPOINT = 0x400u,       /**< setpoint not finite or outside the stroke limit */
+    SDRE_FAULT_COMMAND = 0x800u,        /**< the control law produced a non-finite command */
+    SDRE_FAULT_POSITION_PLAUSIBILITY = 0x1000u, /**< the valve passes flow but the position
+                                                      does not move: a frozen position
+                                                      transducer */
+    SDRE_FAULT_POSITION_FROZEN = 0x2000u,   /**< position reading has not changed by
+                                                  cfg.frozen_change_V for cfg.frozen_ticks */
+    SDRE_FAULT_PRESSURE_A_FROZEN = 0x4000u, /**< the same for chamber A */
+    SDRE_FAULT_PRESSURE_B_FROZEN = 0x8000u, /**< the same for chamber B */
+    SDRE_FAULT_SPOOL_FROZEN = 0x10000u,      /**< the same for the spool LVDT */
+    SDRE_FAULT_POSITION_RESIDUAL = 0x20000u, /**< the position reading's motion departs from the
+                                                  flow the valve and pressures imply (a jump or
+                                                  a drift of the reading) */
+    SDRE_FAULT_FOLLOWING_ERROR = 0x40000u,   /**< |y - y_d| above cfg.following_error_m */
+    SDRE_FAULT_LOAD_PRESSURE = 0x80000u,     /**< |P_L| above cfg.load_pressure_limit_Pa */
+    SDRE_FAULT_COMMAND_LIMIT = 0x100000u      /**< |u| before limits above cfg.command_limit_V */
 };
+
+/** Number of fault bits (SDRE_FAULT_* are the bits 0 .. SDRE_FAULT_COUNT - 1; from bit 8 on they
+ *  are written in hex, so that no constant shifts 1u by more than its essential width). */
+#define SDRE_FAULT_COUNT 21u
+
+/** What the controller does while a fault is latched. Sensor, HAL, time, setpoint, command and
+ *  plausibility faults always act as SDRE_ACTION_SAFE (nothing measured can be trusted, so no
+ *  closed loop), the E-stop as SDRE_ACTION_VALVE_OFF; the four limit detectors take the action
+ *  of their configuration field. With several faults latched the most severe (highest) acts. */
+typedef enum sdre_fault_action {
+    SDRE_ACTION_INDICATE = 0, /**< report the fault (latched bit) and keep controlling */
+    SDRE_ACTION_HOLD = 1,     /**< closed-loop hold of the position estimated when it latched */
+    SDRE_ACTION_STOP = 2,     /**< controlled stop: the reference decelerates from its speed at
+                                   cfg.stop_deceleration_m_s2 to rest, then holds */
+    SDRE_ACTION_SAFE = 3,     /**< safe command cfg.valve_safe_V (spool centred, no flow), valve
+                                   enabled, no closed loop */
+    SDRE_ACTION_VALVE_OFF = 4 /**< safe command and valve enable off (hydraulics off at the
+                                   valve) */
+} sdre_fault_action;
+
+/** Where the supervisor's reference sequence is (sdre_supervisor_state::phase). */
+typedef enum sdre_supervisor_phase {
+    SDRE_PHASE_STARTUP_HOLD = 0, /**< after init or a reset: hold the measured position for
+                                      cfg.startup_hold_s */
+    SDRE_PHASE_APPROACH = 1,     /**< reference = setpoint + an offset that shrinks to 0 at
+                                      cfg.startup_speed_m_s: no jump when following starts */
+    SDRE_PHASE_FOLLOW = 2,       /**< the setpoint as given */
+    SDRE_PHASE_HOLD = 3,         /**< a HOLD-action fault: hold hold_position_m */
+    SDRE_PHASE_STOP = 4          /**< a STOP-action fault: ramp to rest, then hold */
+} sdre_supervisor_phase;
+
+/** The frozen-reading channels, in the order of sdre_supervisor_state::frozen_run. */
+enum { SDRE_CHANNEL_POSITION = 0, SDRE_CHANNEL_PRESSURE_A = 1, SDRE_CHANNEL_PRESSURE_B = 2,
+       SDRE_CHANNEL_SPOOL = 3, SDRE_CHANNEL_COUNT = 4 };
+
+/** The supervisor's memory (a field of sdre_controller; read-only for the caller). */
+typedef struct sdre_supervisor_state {
+    double frozen_anchor_SI[SDRE_CHANNEL_COUNT]; /**< reading at the start of each channel's
+                                                      current run without change (SI) */
+    uint32_t frozen_run[SDRE_CHANNEL_COUNT];      /**< ticks since the reading last changed by
+                                                      cfg.frozen_change_V (capped) */
+    bool frozen_primed[SDRE_CHANNEL_COUNT];       /**< the channel's anchor holds a reading */
+    double residual_fast_m;      /**< the last short block's residual: the position reading's
+                                      motion beyond the interval the flow implies (m) */
+    double residual_slow_m;      /**< the long blocks' residuals summed with forgetting over
+                                      cfg.residual_slow_tau_s (m) */
+    double block_start_position_m[2]; /**< position reading at the start of the current short
+                                           and long block (m) */
+    double block_lo_m[2];        /**< flow-implied motion in each block so far, least (m) */
+    double block_hi_m[2];        /**< ... most (m) */
+    uint32_t block_ticks[2];     /**< ticks in each current block */
+    bool residual_fault;         /**< the last block's verdict */
+    double last_load_pressure_Pa; /**< previous raw P_A - P_B (Pa) */
+    double last_flow_lo_m_s;     /**< previous flow-speed interval, lower end (m/s) */
+    double last_flow_hi_m_s;     /**< ... upper end (m/s) */
+    bool residual_primed;        /**< the three "last" fields hold a tick */
+    uint32_t following_run;      /**< consecutive ticks beyond cfg.following_error_m */
+    uint32_t pressure_run;       /**< consecutive ticks beyond cfg.load_pressure_limit_Pa */
+    uint32_t command_run;        /**< consecutive ticks beyond cfg.command_limit_V */
+    uint32_t active;             /**< SDRE_FAULT_* whose cause held on the last tick (what
+                                      sdre_controller_reset() keeps latched) */
+    sdre_supervisor_phase phase; /**< reference sequence */
+    double phase_time_s;         /**< time spent in STARTUP_HOLD (s) */
+    double hold_position_m;      /**< held position (m): STARTUP_HOLD, HOLD, end of STOP */
+    double approach_offset_m;    /**< APPROACH: reference minus setpoint (m) */
+    double stop_position_m;      /**< STOP: the ramp's position (m) */
+    double stop_velocity_m_s;    /**< STOP: the ramp's speed (m/s) */
+    double last_reference_m;     /**< last reference position handed to the law (m) */
+    double last_reference_m_s;   /**< its velocity (m/s) */
+    bool has_reference;          /**< last_reference_* hold a tick */
+    bool hold_pending;           /**< STARTUP_HOLD: hold_position_m is taken from the next
+                                      estimate (after init, after a reset from SAFE) */
+    double last_command_V;       /**< last command written (V), for the slew-rate limit */
+    bool has_command;            /**< last_command_V holds a command of the law */
+} sdre_supervisor_state;
 
 /** Calibration and validity window of one analogue input: SI = offset + scale * volts. */
 typedef struct sdre_sensor_cal {
@@ -114,6 +207,42 @@ typedef struct sdre_controller_config {
     double plausibility_ratio;    /**< ... "visibly": |ydot estimate| below this fraction of
                                        the flow speed counts as not moving (-) */
     uint32_t plausibility_ticks;  /**< consecutive implausible ticks before the fault latches */
+    double frozen_change_V;       /**< frozen reading: a change of at least this (V at the ADC,
+                                       converted per channel with its scale) counts as alive;
+                                       default half an LSB of a 16-bit +/-10 V ADC */
+    uint32_t frozen_ticks;        /**< ticks without such a change before a *_FROZEN fault
+                                       latches (0 disables the four checks) */
+    uint32_t residual_block_ticks; /**< position residual: the motion of the reading is
+                                       compared with the flow over short blocks of this many
+                                       ticks (>= 1): a jump shows in one block ... */
+    uint32_t residual_drift_block_ticks; /**< ... and over long blocks of this many (>= 1),
+                                       whose residuals are summed: a drift shows in the sum */
+    double residual_noise_m;      /**< ... the reading's noise allowance per block (m): 3 sigma
+                                       of the difference of two readings */
+    double residual_slow_tau_s;   /**< ... the long blocks' residuals summed with this
+                                       forgetting time (s) */
+    double residual_abs_m;        /**< ... fault when |residual| of a block or of the sum
+                                       exceeds this (m; 0 disables) */
+    double residual_rel;          /**< ... the plant's flow gains and dead-band edges may be off
+                                       the model's by this fraction: increments inside the
+                                       interval that allows count as explained (-, 0..1) */
+    double following_error_m;     /**< |y estimate - y_d| above this (m; 0 disables) ... */
+    uint32_t following_error_ticks; /**< ... for this many consecutive ticks: fault */
+    sdre_fault_action following_error_action; /**< its action */
+    double load_pressure_limit_Pa; /**< |P_L estimate| above this (Pa; 0 disables) ... */
+    uint32_t load_pressure_ticks; /**< ... for this many consecutive ticks: fault */
+    sdre_fault_action load_pressure_action; /**< its action */
+    double command_limit_V;       /**< |u before limits| above this (V; 0 disables) ... */
+    uint32_t command_limit_ticks; /**< ... for this many consecutive ticks: fault */
+    sdre_fault_action command_limit_action; /**< its action */
+    sdre_fault_action stroke_limit_action; /**< action of SDRE_FAULT_STROKE_LIMIT */
+    double command_slew_V_per_s;  /**< the law's command changes by at most this per second
+                                       (V/s; 0: no limit) */
+    double stop_deceleration_m_s2; /**< controlled stop: deceleration of the reference (m/s^2) */
+    double startup_hold_s;        /**< start-up: hold the measured position this long (s) */
+    double startup_speed_m_s;     /**< start-up: the offset between the held position and the
+                                       setpoint closes at this speed (m/s, >= 0; 0: no
+                                       approach, the setpoint as soon as the hold ends) */
     double deadband_compensation; /**< fraction (0..1) of the model's dead band added to the
                                        command in the direction the law asks for: 0 is the
                                        paper's law (default); see sdre_controller_step() */
@@ -174,6 +303,11 @@ typedef struct sdre_tick_report {
     sdre_tick_outcome outcome;
     bool saturated;                      /**< the law's command was at a DAC limit (u_V equal
                                               to dac_min_V or dac_max_V); false on a safe tick */
+    sdre_fault_action action;            /**< the action of the latched faults (INDICATE when
+                                              none is latched) */
+    sdre_supervisor_phase phase;         /**< the reference sequence after this tick */
+    double position_residual_m[2];       /**< position residual: of the last short block, and
+                                              the long blocks' sum (m) */
 } sdre_tick_report;
 
 /** Controller state. Caller-owned; treat the fields as read-only. */
@@ -192,6 +326,8 @@ typedef struct sdre_controller {
     uint32_t faults_latched;             /**< SDRE_FAULT_* bits, latched until
                                               sdre_controller_clear_faults() */
     uint32_t implausible_ticks;          /**< current run of frozen-position evidence */
+    sdre_supervisor_state sup;           /**< the other detectors' memory, the reference
+                                              sequence (start-up, hold, stop), the slew limit */
     /* Counters since init. */
     uint32_t ticks;                      /**< ticks stepped */
     uint32_t gain_holds;                 /**< ticks that used a held gain */
@@ -210,7 +346,9 @@ void sdre_controller_config_default(sdre_controller_config *cfg);
  * @brief Initialise @p c from @p cfg (copied) and compute the initial gain at cfg->nominal_state.
  * @return SDRE_OK; SDRE_INVALID_INPUT for NULL or an inconsistent configuration (bad model,
  *         r <= 0, q < 0, tick <= 0, filter bandwidths not in (0, 0.5/tick), empty ranges, safe
- *         value outside the DAC range); otherwise the status of the nominal gain
+ *         value outside the DAC range, a supervisor threshold negative or not finite, a block of
+ *         0 ticks, residual_rel outside [0, 1), an action outside sdre_fault_action, a stop
+ *         deceleration or forgetting time not > 0); otherwise the status of the nominal gain
  *         (SDRE_NOT_STABILIZABLE, SDRE_NO_CONVERGENCE). @p c must not be stepped unless SDRE_OK.
  */
 sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_config *cfg);
@@ -227,19 +365,52 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
  * fault_ticks on SDRE_TICK_SAFE; saturated_ticks when the law's command was at a DAC limit.
  * @param sp reference of this tick (NULL: hold the measured position, zero velocity).
  * @param[out] report what the tick did (may be NULL).
- * @return SDRE_TICK_CONTROL, SDRE_TICK_HELD_GAIN, or SDRE_TICK_SAFE when a fault is latched (then
- *         the valve got cfg.valve_safe_V). With a NULL @p c, @p hal or HAL operation nothing is
+ * @return SDRE_TICK_CONTROL, SDRE_TICK_HELD_GAIN (also while only INDICATE, HOLD or STOP
+ *         faults are latched), or SDRE_TICK_SAFE when a latched fault's action is SAFE or
+ *         VALVE_OFF (then the valve got cfg.valve_safe_V). With a NULL @p c, @p hal or HAL operation nothing is
  *         written (not even the report) and SDRE_TICK_SAFE is returned.
  */
 sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, double time_s,
                                        const sdre_setpoint *sp, sdre_tick_report *report);
 
 /**
- * @brief Clear latched faults (operator reset). Filters re-prime on the next valid reading and
- *        the frozen-position check needs cfg.plausibility_ticks ticks of evidence again.
+ * @brief Clear every latched fault, whatever its cause (forced reset). Filters re-prime on the
+ *        next valid reading, the detectors need fresh evidence again (the frozen-reading runs
+ *        carry over) and the start-up sequence runs again. sdre_controller_reset() clears only
+ *        the faults whose cause has gone.
  * @return true when the faults were cleared; false for a NULL @p c.
  */
 bool sdre_controller_clear_faults(sdre_controller *c);
+
+/**
+ * @brief Operator reset: clear the latched faults whose cause has gone. A fault's cause is
+ *        what its detector saw on the last tick (sdre_supervisor_state::active): an invalid or
+ *        frozen reading, the E-stop, a HAL error, a limit still exceeded. Detectors that need
+ *        the estimated state (stroke, plausibility, residual, following error, load pressure)
+ *        count as gone while the state was not updated (a SAFE fault latched): the filters
+ *        re-prime and they judge again from fresh readings. When faults are cleared the
+ *        start-up sequence runs again (hold the measured position, then approach the setpoint
+ *        at cfg.startup_speed_m_s); the detectors' runs restart.
+ * @param[out] remaining the bits still latched (may be NULL).
+ * @return true when every latched fault was cleared (also when none was latched); false when
+ *         some cause persists (those bits stay latched, the others are cleared) or @p c is NULL
+ *         (then *remaining is 0xFFFFFFFF).
+ */
+bool sdre_controller_reset(sdre_controller *c, uint32_t *remaining);
+
+/**
+ * @brief The action fault bit @p fault takes under @p cfg (sdre_fault_action).
+ * @return the action; SDRE_ACTION_SAFE for a value that is not a single SDRE_FAULT_* bit or a
+ *         NULL @p cfg.
+ */
+sdre_fault_action sdre_fault_action_of(const sdre_controller_config *cfg, uint32_t fault);
+
+/**
+ * @brief Stable lower-case name of fault bit @p fault ("position_sensor", ...,
+ *        "command_limit"), as the tools print it.
+ * @return the name; "unknown" for a value that is not a single SDRE_FAULT_* bit.
+ */
+const char *sdre_fault_name(uint32_t fault);
 
 /** @brief Setpoint of a sine generator at @p time_s (non-finite inputs give a non-finite
  *         setpoint, which the controller rejects as SDRE_FAULT_SETPOINT). */

@@ -8,7 +8,9 @@
  *  - sdre_gain_generic(): any single-input system with n <= SDRE_MAX_N: balancing, Hessenberg,
  *    Francis QR on H, selection of the stable eigenvalues, Newton refinement of each on the
  *    return difference r + G(-s)^T Q G(s) (evaluated from A, B, Q, so poles next to an almost
- *    uncontrollable mode keep their digits), pole placement.
+ *    uncontrollable mode keep their digits), pole placement, then at most four Newton
+ *    (Kleinman) steps on the Riccati equation from the placed gain, kept only when they converge
+ *    (a nearly uncontrollable mode makes the placed gain ill-conditioned, the Riccati gain not).
  *  - sdre_gain_structured(): the hydraulic model's sparsity: the characteristic polynomial of H
  *    in closed form (a quintic in w = s^2), its roots by Aberth-Ehrlich, and a closed-form
  *    placement. The default for the hydraulic model; about 20x cheaper.
@@ -44,7 +46,9 @@ typedef enum sdre_gain_method {
  *  hides the position mode (measured from about 1e-10; a decade of margin). The structured route
  *  resolves the same states down to about 1e-15. */
 #define SDRE_GENERIC_EDGE_RESOLUTION 1e-9
-/** Aberth-Ehrlich sweep cap of the structured route. */
+/** Aberth-Ehrlich sweep cap of the structured route, per solve; a warm solve that runs out is
+ *  repeated once from a cold start, so one tick runs at most twice this many sweeps: the bound
+ *  that makes the tick's worst case finite (docs/wcet.md). */
 #define SDRE_STRUCTURED_MAX_SWEEPS 60u
 
 /** Scratch and warm-start memory of the structured route. Initialise with
@@ -58,13 +62,36 @@ typedef struct sdre_structured_ws {
                                              last SDRE_OK solve (1/s) */
 } sdre_structured_ws;
 
-/** Scratch memory of the generic route (about 3 KiB). */
+/** Unknowns of a symmetric SDRE_MAX_N x SDRE_MAX_N Lyapunov solution: n(n+1)/2 = 36. */
+#define SDRE_LYAP_MAX_UNKNOWNS (SDRE_MAX_N * (SDRE_MAX_N + 1) / 2)
+
+/** Scratch of the Newton refinement of the generic gain (13.5 KiB). Held in the caller's
+ *  workspace so that a tick's stack stays small. Matrices SDRE_MAX_N x SDRE_MAX_N row-major
+ *  (leading dimension SDRE_MAX_N); nothing in it outlives one call. */
+typedef struct sdre_newton_ws {
+    size_t n;                             /**< state dimension of the current problem */
+    double r;                             /**< input weight */
+    double a[SDRE_MAX_N * SDRE_MAX_N];    /**< A' = D^-1 A D (A balanced) */
+    double b[SDRE_MAX_N];                 /**< B' = D^-1 B */
+    double q[SDRE_MAX_N * SDRE_MAX_N];    /**< Q' = D Q D */
+    double d[SDRE_MAX_N];                 /**< balancing diagonal D */
+    double p[SDRE_MAX_N * SDRE_MAX_N];    /**< cost matrix P' of the current iterate */
+    double acl[SDRE_MAX_N * SDRE_MAX_N];  /**< A' - B' K' */
+    double c[SDRE_MAX_N * SDRE_MAX_N];    /**< constant term of the Lyapunov equation */
+    double x[SDRE_MAX_N * SDRE_MAX_N];    /**< its solution */
+    double lu[SDRE_LYAP_MAX_UNKNOWNS * SDRE_LYAP_MAX_UNKNOWNS]; /**< the Lyapunov operator on the
+                                             n(n+1)/2 unknowns, then its LU factors */
+    double y[SDRE_LYAP_MAX_UNKNOWNS];     /**< right-hand side, then the unknowns */
+} sdre_newton_ws;
+
+/** Scratch memory of the generic route (about 16 KiB). */
 typedef struct sdre_generic_ws {
     double h[SDRE_LINALG_MAX_N * SDRE_LINALG_MAX_N]; /**< Hamiltonian, then its Schur-like form */
     double scale[SDRE_LINALG_MAX_N];                 /**< balancing diagonal */
     double h_norm;                                   /**< Frobenius norm of the balanced H */
     sdre_complex eig[SDRE_LINALG_MAX_N];             /**< all 2n eigenvalues of H */
     sdre_complex poles[SDRE_MAX_N];                  /**< the n stable ones, of the last solve */
+    sdre_newton_ws newton;                           /**< scratch of the Newton refinement */
 } sdre_generic_ws;
 
 /** @brief Reset @p ws to a cold start. */
@@ -83,9 +110,16 @@ sdre_status sdre_hamiltonian_eigenvalues(size_t n, const double *A, const double
                                          sdre_complex *eig);
 
 /**
- * @brief Generic single-input SDRE/LQR gain for n <= SDRE_MAX_N.
+ * @brief Generic single-input SDRE/LQR gain for n <= SDRE_MAX_N: the gain placed at the stable
+ *        eigenvalues of H, then refined by at most four Newton (Kleinman) steps on the Riccati
+ *        equation, each a Lyapunov solve on the n(n+1)/2 symmetric unknowns in ws->newton
+ *        (2/3 m^3 + O(m^2 + n^3) flops, m = n(n+1)/2: 3.0e3 per solve at n = 5, 3.4e4 at
+ *        n = 8). A refined gain replaces the placed one only when the iteration visibly
+ *        converges.
  * @param[out] K n entries, u = -K x.
- * @return SDRE_OK with @p K written and ws->poles the closed-loop poles;
+ * @return SDRE_OK with @p K written and ws->poles the stable eigenvalues of H that the gain was
+ *         placed at (the exact closed-loop poles, to their accuracy; a refined K, closer to the
+ *         exact gain, has its poles within that gain error of them);
  *         SDRE_NOT_STABILIZABLE when fewer than n eigenvalues of H are clearly stable
  *         (Re < -SDRE_STABLE_MARGIN |lambda|) or (A, B) is not controllable to
  *         SDRE_CONTROLLABILITY_TOL (an unreachable unstable mode leaves n stable eigenvalues in H,
@@ -141,7 +175,8 @@ sdre_status sdre_gain_sdc(const sdre_sdc *sdc, double q, double r, sdre_gain_met
  * @brief SDRE gain of the hydraulic model at state @p x with Q = diag(0, q, 0, 0, 0), R = r:
  *        sdre_model_sdc() followed by the chosen route.
  * @return as sdre_gain_structured() / sdre_gain_generic(); SDRE_INVALID_INPUT also for a model
- *         that fails sdre_model_params_check(); SDRE_NOT_STABILIZABLE whenever a35 == 0 for both
+ *         that fails sdre_model_params_check() and, on both routes, for SDC entries that are not
+ *         finite (a denormal spool position overflows v_e0/ve in a45); SDRE_NOT_STABILIZABLE whenever a35 == 0 for both
  *         routes, and only then (the rule decides stabilizability); for the generic route
  *         SDRE_NO_CONVERGENCE when the dense Hamiltonian shows fewer than five clearly stable
  *         eigenvalues or its K_y misses sqrt(q/r) by more than 10 %: dense rounding hides the

@@ -18,7 +18,7 @@ extern "C" {
 #endif
 
 #define SDRE_MAX_N 8                        /**< largest state dimension of the generic gain */
-#define SDRE_LINALG_MAX_N (2 * SDRE_MAX_N)  /**< largest matrix the eigenvalue routines take */
+#define SDRE_LINALG_MAX_N ((size_t)2 * SDRE_MAX_N) /**< largest matrix the eigenvalue routines take */
 #define SDRE_POLY_MAX_DEGREE 8              /**< largest polynomial degree of sdre_poly_roots */
 #define SDRE_QR_ITERATIONS_PER_EIGENVALUE 30u /**< QR sweep budget per row, times max(order, 10), as dlahqr */
 

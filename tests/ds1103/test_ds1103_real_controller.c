@@ -31,6 +31,8 @@ static int setup_running(void **state)
     rtlib_double_set_adc(13u, 0.05);
     init();
     sdre_ds1103_program_start();
+    /* The double's converter has no noise: a live channel would toggle, these do not. */
+    sdre_ds1103_app.controller.cfg.frozen_ticks = 0u;
     return sdre_ds1103_app.state == SDRE_DS1103_RUNNING ? 0 : -1;
 }
 

@@ -49,6 +49,11 @@
  *       R = sum_i ||J^-1 e_i|| dmu_i, J = d mu / d K, J_i = -(y_i^H B) x_i^T / (y_i^H x_i)
  *       (first-order sensitivity of the poles to K, from Eigen's eigenvectors of A - B K).
  *       When B K is small against A, J is small and R large: the eigenvalue route's own limit.
+ *       The generic route then refines its placed gain K_p by Newton steps on the Riccati
+ *       equation (the harness places again at ws->poles to get K_p). Its poles are allowed the
+ *       smaller of (E) + (P) for K_p plus ||J_i|| ||(K - K_p) S|| (J_i row i of J, to first
+ *       order |d mu_i| <= ||J_i|| ||dK S||), and ||J_i|| times the bound on ||(K - K*) S|| from
+ *       LAPACK's gain with (S), or from (L)'s certificate (K*'s poles are exact).
  *   (L) The optimality check. With Acl = A - B K, P_K the cost of K and P* the stabilizing
  *       Riccati solution, Acl'(P_K - P*) + (P_K - P*)Acl = -r (K - K*)'(K - K*); hence
  *       B'P_K/r - K = -(K - K*) + q exactly, ||q S|| <= rho ||(K - K*) S||^2 with
@@ -593,6 +598,7 @@ struct ClosedLoop {
     double eigen_backward = INFINITY;  // (E) plus forming A - B K
     double place_backward = INFINITY;  // (P), in the same coordinates
     MatrixXcd J_inverse;    // d(K S) / d mu, columns in the order of mu
+    std::vector<double> sensitivity;  // ||J e_i'||_2: |d mu_i| per unit ||d(K S)||_2
     bool ok = false;
 };
 
@@ -630,6 +636,9 @@ ClosedLoop closed_loop(const MatrixXd &A, const VectorXd &B, const VectorXd &K,
     }
     const Eigen::FullPivLU<MatrixXcd> jlu(J);
     c.J_inverse = jlu.inverse();
+    for (long i = 0; i < n; ++i) {
+        c.sensitivity.push_back(J.row(i).norm());
+    }
     c.ok = vlu.isInvertible() && jlu.isInvertible() && c.J_inverse.allFinite() &&
            c.eigen_coords.ok;
     return c;
@@ -757,21 +766,82 @@ struct SchurSolution {
     double gain_bound = INFINITY;
 };
 
+// Bound on ||(K - K*) S||_2 from LAPACK's K_S and its bound (S)/(L), ||(K - K_S) S|| +
+// ||(K_S - K*) S||, and from (L)'s certificate for K itself. Both hold: the smaller.
+double gain_error_bound(const VectorXd &K, const VectorXd &s, const SchurSolution &schur,
+                        const CostCheck &cost)
+{
+    double bound = INFINITY;
+    if (schur.ok) {
+        bound = (K - schur.K).cwiseProduct(s).norm() + schur.gain_bound;
+    }
+    if (cost.ok) {
+        bound = std::min(bound, cost.certified_error((cost.K_implied - K).cwiseProduct(s).norm()));
+    }
+    return bound;
+}
+
+// The gain the generic route placed before its Newton steps: the placement again, at the poles
+// it left in ws.poles, with the route's controllability tolerance. Empty on a failed placement.
+VectorXd placed_gain(int n, const double *A, const double *B, const sdre_generic_ws &ws,
+                     double controllability_tol)
+{
+    double K[SDRE_MAX_N];
+    if (sdre_place_single_input(static_cast<std::size_t>(n), A, B, ws.poles, controllability_tol,
+                                K) != SDRE_OK) {
+        return VectorXd();
+    }
+    return Eigen::Map<const VectorXd>(K, n);
+}
+
 // The checks of one gain K from the eigenvalue route. H_eigen: Eigen's eigenvalues of the
 // dgebal-balanced H with their disks; H_required: the disks the route's poles must meet.
+// placed: nullptr when K is the placed gain itself; else the gain the route placed before it
+// refined it (the generic route's Newton steps on the Riccati equation), K moved off it.
 void check_route_gain(const MatrixXd &A, const VectorXd &B, const MatrixXd &Q, double r,
                       const VectorXd &K, const GainMetric &metric, const CVec &H_eigen,
                       const Disks &H_eigen_disks, const Disks &H_required,
                       const SchurSolution &schur, const GainChecks &checks,
-                      const std::string &where)
+                      const VectorXd *placed, const std::string &where)
 {
     const ClosedLoop cl = closed_loop(A, B, K, metric.s);
+    const CostCheck cost = closed_loop_cost(A, B, Q, r, K, metric.s);
     // Closed loop: Eigen's poles of A - B K against Eigen's stable eigenvalues of H, allowing
-    // (E) for both Eigen computations, and the route's (E) + (P).
+    // (E) for both Eigen computations, and for a placed gain the route's (E) + (P).
+    // A refined gain gets the smaller of two disks, both first order with J = d mu / d(K S) of
+    // (P) (|d mu_i| <= ||J e_i'|| ||dK S||: the perturbation -B dK' through the eigenvector
+    // pair, sharper than Bauer-Fike's ||B|| ||dK|| / s_i):
+    //   - from the placed gain K_p: its poles by (E) + (P), moved by ||J e_i'|| ||(K - K_p) S||;
+    //   - from the exact gain K*, whose poles are the exact stable eigenvalues of H:
+    //     ||J e_i'|| ||(K - K*) S||, ||(K - K*) S|| bounded through LAPACK's gain and (L)
+    //     (gain_error_bound()).
+    std::vector<double> route_radius;  // refined: the smaller disk, in the order of cl.mu
+    bool refined_resolvable = placed != nullptr && cl.ok;
+    if (placed != nullptr && cl.ok) {
+        const double to_exact = gain_error_bound(K, metric.s, schur, cost);
+        const double step = (K - *placed).cwiseProduct(metric.s).norm();
+        const bool placed_disks = H_required.resolvable();
+        for (std::size_t i = 0; i < cl.mu.size(); ++i) {
+            const cd mu = cl.mu[i];
+            double rad = cl.sensitivity[i] * to_exact;
+            if (placed_disks) {
+                rad = std::min(rad, cl.eigen_coords.radius(mu, cl.place_backward) +
+                                        H_required.radius(mu) + cl.sensitivity[i] * step);
+            }
+            refined_resolvable = refined_resolvable && std::isfinite(rad) &&
+                                 rad + cl.eigen_coords.radius(mu, cl.eigen_backward) <
+                                     kFirstOrderLimit *
+                                         cl.eigen_coords.gap[cl.eigen_coords.nearest(mu)];
+            route_radius.push_back(rad);
+        }
+    }
     if (checks.closed_loop != nullptr) {
-        const bool resolvable = cl.ok && H_eigen_disks.resolvable() && H_required.resolvable() &&
-                                cl.eigen_coords.resolvable(cl.eigen_backward +
-                                                           cl.place_backward);
+        const bool resolvable =
+            cl.ok && H_eigen_disks.resolvable() &&
+            (placed != nullptr
+                 ? refined_resolvable && cl.eigen_coords.resolvable(cl.eigen_backward)
+                 : H_required.resolvable() &&
+                       cl.eigen_coords.resolvable(cl.eigen_backward + cl.place_backward));
         const auto pairs = match(cl.mu, stable_part(H_eigen));
         if (!resolvable) {
             checks.closed_loop->beyond_precision(where);
@@ -780,9 +850,14 @@ void check_route_gain(const MatrixXd &A, const VectorXd &B, const MatrixXd &Q, d
         } else {
             double worst = 0.0;
             for (const auto &p : pairs) {
-                const double bound = cl.eigen_coords.radius(p.first, cl.eigen_backward) +
-                                     cl.eigen_coords.radius(p.first, cl.place_backward) +
-                                     H_required.radius(p.second) + H_eigen_disks.radius(p.second);
+                const std::size_t i = static_cast<std::size_t>(
+                    std::find(cl.mu.begin(), cl.mu.end(), p.first) - cl.mu.begin());
+                const double route =
+                    placed != nullptr ? route_radius[i]
+                                      : cl.eigen_coords.radius(p.first, cl.place_backward) +
+                                            H_required.radius(p.second);
+                const double bound = cl.eigen_coords.radius(p.first, cl.eigen_backward) + route +
+                                     H_eigen_disks.radius(p.second);
                 worst = std::max(worst, std::abs(p.first - p.second) / bound);
             }
             checks.closed_loop->add(worst, 1.0, where);
@@ -791,7 +866,6 @@ void check_route_gain(const MatrixXd &A, const VectorXd &B, const MatrixXd &Q, d
     const double R = route_gain_bound(cl, H_required);
     const bool linear = R < kFirstOrderLimit * K.cwiseProduct(metric.s).norm();
     // Optimality: the check reads -(K - K*) up to its own error and the quadratic term.
-    const CostCheck cost = closed_loop_cost(A, B, Q, r, K, metric.s);
     if (!cost.ok) {
         checks.optimality->add(INFINITY, 1.0, where + " (closed loop unstable)");
     } else if (!linear) {
@@ -984,11 +1058,17 @@ void hydraulic_random_states()
                 c_ky.add(std::fabs(K[1] - ky) / ky, 2.0 * 1.5 * kU, where);
             }
             const VectorXd Kv = Eigen::Map<const VectorXd>(K, 5);
+            // The generic route of the hydraulic model places with tolerance 0.
+            const VectorXd Kp = m == 1 ? placed_gain(5, A, B, ws.generic, 0.0) : VectorXd();
+            if (m == 1 && Kp.size() != 5) {
+                fail("generic: placement at ws.poles failed at " + where);
+                continue;
+            }
             check_route_gain(Am, Bm, Qm, r, Kv, metric, h.eigen_values, eigen_disks, core_disks,
                              schur,
                              GainChecks{m == 0 ? &c_cl_s : &c_cl_g, m == 0 ? &c_opt_s : &c_opt_g,
                                         m == 0 ? &c_e_s : &c_e_g},
-                             where);
+                             m == 1 ? &Kp : nullptr, where);
         }
     }
     std::printf("Hydraulic model, %d random envelope states (seed %llu):\n", kStates,
@@ -1117,6 +1197,11 @@ void generic_random_systems()
                 continue;
             }
             const VectorXd Kv = Eigen::Map<const VectorXd>(K, n);
+            const VectorXd Kp = placed_gain(n, A, B, ws, SDRE_CONTROLLABILITY_TOL);
+            if (Kp.size() != n) {
+                fail("generic: placement at ws.poles failed at " + where, "generic status");
+                continue;
+            }
 
             // Eigenvalues of H: the core and dgeev against Eigen, each within (E) on the
             // matrix it balanced.
@@ -1162,7 +1247,7 @@ void generic_random_systems()
                 c_k.beyond_precision(where + " (no LAPACK Schur solution)");
             }
             check_route_gain(Am, Bm, Qm, r, Kv, metric, h.eigen_values, eigen_disks, core_disks,
-                             schur, GainChecks{&c_cl, &c_opt, &c_k}, where);
+                             schur, GainChecks{&c_cl, &c_opt, &c_k}, &Kp, where);
         }
     }
     std::printf("Random single-input systems, n = 1..%d, %d per n (+%d uncontrollable):\n",

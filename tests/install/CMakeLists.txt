@@ -7,7 +7,10 @@ include(GNUInstallDirs)
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_prefix ${_work}/prefix)
-string(JOIN " " _strict_c_flags ${SDRE_STRICT_C_FLAGS})
+# An instrumented build (SDRE_SANITIZE) installs an instrumented library: its consumers compile
+# and link with the same sanitizer flags.
+string(JOIN " " _strict_c_flags ${SDRE_STRICT_C_FLAGS} ${SDRE_SANITIZER_FLAGS})
+string(JOIN " " _sanitizer_flags ${SDRE_SANITIZER_FLAGS})
 
 add_test(NAME install.setup
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONFIG=$<CONFIG>
@@ -49,6 +52,7 @@ if(SDRE_PKG_CONFIG_PROGRAM)
            COMMAND ${CMAKE_COMMAND} -DPREFIX=${_prefix} -DWORK=${_work}/pkgconfig-consumer
                    -DMAIN=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.c
                    -DDOC=${PROJECT_SOURCE_DIR}/docs/install.md -DVERSION=${PROJECT_VERSION}
+                   "-DEXTRA_C_FLAGS=${_sanitizer_flags}"
                    -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/pkgconfig_consumer.cmake)
   set_tests_properties(install.pkgconfig_consumer PROPERTIES

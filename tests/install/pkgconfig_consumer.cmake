@@ -1,6 +1,7 @@
 # The compiler line of docs/install.md (`cc main.c $(PKG_CONFIG_PATH=... pkg-config ...)`), run
 # with sh as written there on a copy of tests/install/consumer/main.c; pkg-config must point only
 # into PREFIX. -DPREFIX= -DWORK= -DMAIN= -DDOC= -DVERSION= -DLIBDIR= -DINCLUDEDIR=
+# [-DEXTRA_C_FLAGS=] go right after `cc` (the sanitizer flags of an instrumented build).
 cmake_minimum_required(VERSION 3.20)
 include(${CMAKE_CURRENT_LIST_DIR}/install_common.cmake)
 sdre_clear_search_environment()
@@ -10,6 +11,10 @@ string(REGEX MATCH "\n(cc main\\.c [^\n]*pkg-config[^\n]*)\n" _ "${doc}")
 set(line "${CMAKE_MATCH_1}")
 if(NOT line)
   message(FATAL_ERROR "${DOC}: no line `cc main.c ... pkg-config ...`")
+endif()
+
+if(EXTRA_C_FLAGS)
+  string(REGEX REPLACE "^cc " "cc ${EXTRA_C_FLAGS} " line "${line}")
 endif()
 
 file(REMOVE_RECURSE ${WORK})

@@ -15,6 +15,11 @@ endif()
 
 set(_env "SDRE_GAIN_TOOL=$<TARGET_FILE:sdre-gain>" "SDRE_SIL_TOOL=$<TARGET_FILE:sdre-sil>"
          "SDRE_CHECK_TOOL=$<TARGET_FILE:sdre-check-gains>")
+if(SDRE_SANITIZER_PRELOAD)
+  # SDRE_SANITIZE: octave-cli is not instrumented but loads the instrumented gateways, so the
+  # sanitizer runtimes go first (LD_PRELOAD); Octave's own allocations are not leak-checked.
+  list(APPEND _env "LD_PRELOAD=${SDRE_SANITIZER_PRELOAD}" ${SDRE_SANITIZER_ENV})
+endif()
 foreach(t gain_readme gain_batch gain_errors sil_metrics sil_errors)
   set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.m)
   if(NOT EXISTS ${_script})

@@ -12,14 +12,16 @@ timing = {'wall_seconds', 'log_seconds', 'speed_up', 'speed_up_without_log'};
 
 % "key": value pairs of the JSON object sdre-sil writes (one per line).
 function [keys, values] = json_pairs(path)
-  tokens = regexp(fileread(path), '"(\w+)": ("[^"]*"|[^,\n]+)', 'tokens');
+  tokens = regexp(fileread(path), '"(\w+)": ("[^"]*"|\[[^\]]*\]|[^,\n]+)', 'tokens');
   keys = cellfun(@(t) t{1}, tokens, 'UniformOutput', false);
   values = cellfun(@(t) t{2}, tokens, 'UniformOutput', false);
 end
 
 % A value of info as sdre-sil writes it in the JSON.
 function text = as_json(v)
-  if ischar(v)
+  if iscell(v)
+    text = ['[' strjoin(cellfun(@(s) ['"' s '"'], v, 'UniformOutput', false), ', ') ']'];
+  elseif ischar(v)
     text = ['"' v '"'];
   elseif islogical(v)
     text = ifelse_text(v, 'true', 'false');

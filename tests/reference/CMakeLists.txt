@@ -41,5 +41,9 @@ add_test(NAME reference.regenerate_generic
          COMMAND ${SDRE_REFERENCE_PYTHON} -B ${_check} ${_generator}
                  ${SDRE_REFERENCE_DIR}/generic_gains.txt
                  ${CMAKE_CURRENT_BINARY_DIR}/regenerated_generic_gains.txt generic)
-set_tests_properties(reference.regenerate_hydraulic reference.regenerate_generic PROPERTIES
-                     TIMEOUT 60 LABELS reference)
+add_test(NAME reference.regenerate_stiff
+         COMMAND ${SDRE_REFERENCE_PYTHON} -B ${_check} ${_generator}
+                 ${SDRE_REFERENCE_DIR}/generic_stiff_gains.txt
+                 ${CMAKE_CURRENT_BINARY_DIR}/regenerated_generic_stiff_gains.txt stiff)
+set_tests_properties(reference.regenerate_hydraulic reference.regenerate_generic
+                     reference.regenerate_stiff PROPERTIES TIMEOUT 60 LABELS reference)

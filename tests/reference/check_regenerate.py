@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Regenerate a few rows of the committed reference data and compare them with the file.
 
-Usage: check_regenerate.py GENERATOR DATA_FILE OUT_FILE {hydraulic|generic}
+Usage: check_regenerate.py GENERATOR DATA_FILE OUT_FILE {hydraulic|generic|stiff}
 
-GENERATOR is tools/reference/gen_reference.py; DATA_FILE the committed hydraulic_gains.csv or
-generic_gains.txt; OUT_FILE where the regenerated rows go. Checks:
+GENERATOR is tools/reference/gen_reference.py; DATA_FILE the committed hydraulic_gains.csv,
+generic_gains.txt or generic_stiff_gains.txt; OUT_FILE where the regenerated rows go. Checks:
   - the header's seed and row counts are the generator's defaults and match the rows in the file,
     and (hydraulic) the parameters line is the generator's;
   - the chosen rows (edge and random ones spread over the file, a not_stabilizable one among
@@ -88,7 +88,7 @@ def compare_rows(kind, numbers, committed, regenerated, split):
 
 
 def main(argv):
-    if len(argv) != 4 or argv[3] not in ('hydraulic', 'generic'):
+    if len(argv) != 4 or argv[3] not in ('hydraulic', 'generic', 'stiff'):
         print(__doc__)
         return 2
     generator, data_path, out_path, kind = argv
@@ -126,20 +126,23 @@ def main(argv):
         option = ['--rows', ','.join(str(i) for i in picks),
                   '--hydraulic-out', out_path]
     else:
+        # generic: seed + 1; stiff: seed + 2, and line 14 (the worst conditioned) among the picks
+        offset, default_count, extra, select, out_option = (
+            (1, gen.DEFAULT_GENERIC_CASES, 10, '--cases', '--generic-out') if kind == 'generic'
+            else (2, gen.DEFAULT_STIFF_CASES, 14, '--stiff', '--stiff-out'))
         cases = data
         seed = header_value(comments, 'Seed', r'(-?\d+)\b')
         count = header_value(comments, 'Cases', r'(\d+)\b')
-        if seed is None or int(seed[0]) != gen.DEFAULT_SEED + 1:
-            errors.append(f'header seed {seed}, generator default {gen.DEFAULT_SEED} + 1')
-        if count is None or int(count[0]) != gen.DEFAULT_GENERIC_CASES:
-            errors.append(f'header cases {count}, generator default {gen.DEFAULT_GENERIC_CASES}')
-        if len(cases) != gen.DEFAULT_GENERIC_CASES:
-            errors.append(f'{len(cases)} cases in the file, generator default '
-                          f'{gen.DEFAULT_GENERIC_CASES}')
+        if seed is None or int(seed[0]) != gen.DEFAULT_SEED + offset:
+            errors.append(f'header seed {seed}, generator default {gen.DEFAULT_SEED} + {offset}')
+        if count is None or int(count[0]) != default_count:
+            errors.append(f'header cases {count}, generator default {default_count}')
+        if len(cases) != default_count:
+            errors.append(f'{len(cases)} cases in the file, generator default {default_count}')
         if errors:
             fail(errors)
-        picks = sorted(set(spread(1, len(cases), 5)) | {min(10, len(cases))})
-        option = ['--cases', ','.join(str(i) for i in picks), '--generic-out', out_path]
+        picks = sorted(set(spread(1, len(cases), 5)) | {min(extra, len(cases))})
+        option = [select, ','.join(str(i) for i in picks), out_option, out_path]
 
     start = time.monotonic()
     res = subprocess.run([sys.executable, '-B', generator, '--quiet'] + option,

@@ -338,11 +338,12 @@ static void test_estop(void **state)
 }
 
 /* A frozen position reading: the valve keeps passing flow (the frozen error drives the command
- * to the rail) while the estimated ydot decays to 0, so the plausibility supervisor must latch
- * SDRE_FAULT_POSITION_PLAUSIBILITY after its 100 ticks plus the filter's decay, and centre the
- * spool. Bounds from the physics, not from a run: while the valve drives the mass the load
+ * to the rail) while the reading stands still. The residual detector sees the flow the reading
+ * does not show at the end of the first 20 ms block; the frozen-reading detector latches as well
+ * once the reading has not changed for 100 ticks (it watches the readings also while the loop is
+ * stopped). Bounds from the physics, not from a run: while the valve drives the mass the load
  * pressure opposes the motion, so the speed stays below the valve's no-load speed
- * k_qp (10 k_e + v_e0 - v_ep) sqrt(P_s) / A_p = 0.67 m/s; within 0.2 s it travels at most 0.14 m
+ * k_qp (10 k_e + v_e0 - v_ep) sqrt(P_s) / A_p = 0.67 m/s; within 40 ms it travels at most 27 mm
  * from the 0.04 m reference amplitude; then it stops (spool centred, inside the dead band). */
 static void test_fault_stuck_position_detected(void **state)
 {
@@ -358,12 +359,12 @@ static void test_fault_stuck_position_detected(void **state)
     print_metrics("stuck position", &m);
     printf("# stuck position: latched 0x%x at %.4f s, last moving %.4f s\n",
            (unsigned)w.first_faults, w.fault_time_s, w.last_moving_s);
-    assert_int_equal(w.first_faults, SDRE_FAULT_POSITION_PLAUSIBILITY);
-    assert_int_equal(m.faults, SDRE_FAULT_POSITION_PLAUSIBILITY);
-    assert_true(w.fault_time_s >= 2.1 - 1.5e-3); /* not before 100 ticks of evidence */
-    assert_true(w.fault_time_s <= 2.2);
-    assert_true(w.last_moving_s < 2.4);
-    assert_true(m.max_abs_position_run_m < 0.04 + 0.67 * 0.2);
+    assert_int_equal(w.first_faults, SDRE_FAULT_POSITION_RESIDUAL);
+    assert_int_equal(m.faults, SDRE_FAULT_POSITION_RESIDUAL | SDRE_FAULT_POSITION_FROZEN);
+    assert_true(w.fault_time_s >= 2.0 && w.fault_time_s <= 2.0 + 0.04);
+    assert_near(m.first_fault_s, w.fault_time_s, 1e-12);
+    assert_true(w.last_moving_s < 2.3);
+    assert_true(m.max_abs_position_run_m < 0.04 + 0.67 * 0.04);
     assert_true(sdre_sim_plant_finite(&work.rig.plant));
 }
 

@@ -1,7 +1,10 @@
 /* The controller against a HAL test double: the stages in sequence (the control law, gain hold
- * in the dead band, estimation, limits and the saturation count), the report, and every fault
- * path (safe valve command, nothing non-finite written). The stages on their own:
- * test_acquisition, test_estimator, test_demand, test_law, test_supervisor. */
+ * in the dead band, estimation, limits and the saturation count), the report, every fault path
+ * (safe valve command, nothing non-finite written), the start-up sequence, the limit detectors'
+ * actions and the operator reset. The stages on their own: test_acquisition, test_estimator,
+ * test_demand, test_law, test_supervisor. The double's readings are constant, as no converter's
+ * are: the fixture turns the frozen-reading and residual detectors and the start-up sequence
+ * off, and the tests of those turn them on. */
 #include "test_util.h"
 #include "sdre.h"
 
@@ -57,12 +60,22 @@ static int setup(void **state)
     f.hal.ops = &k_double_ops;
     f.hal.ctx = &f.dbl;
     sdre_controller_config_default(&f.cfg);
+    f.cfg.frozen_ticks = 0u;
+    f.cfg.residual_abs_m = 0.0;
+    f.cfg.startup_hold_s = 0.0;
+    f.cfg.startup_speed_m_s = 0.0;
     if (sdre_controller_init(&f.ctl, &f.cfg) != SDRE_OK) {
         return -1;
     }
     set_readings(&f.dbl, 0.01, 1e6, 2.0);
     *state = &f;
     return 0;
+}
+
+/* Re-initialise the fixture's controller with its (changed) configuration. */
+static void reinit(fixture *f)
+{
+    assert_int_equal(sdre_controller_init(&f->ctl, &f->cfg), SDRE_OK);
 }
 
 static void test_control_law(void **state)
@@ -369,6 +382,28 @@ static void test_config_validation(void **state)
     assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_NOT_STABILIZABLE);
     assert_int_equal(sdre_controller_init(NULL, &cfg), SDRE_INVALID_INPUT);
     assert_int_equal(sdre_controller_init(&ctl, NULL), SDRE_INVALID_INPUT);
+    /* the supervisor's fields */
+    sdre_controller_config_default(&cfg);
+    cfg.following_error_action = (sdre_fault_action)5;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.residual_rel = 1.0;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.residual_block_ticks = 0u;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.load_pressure_limit_Pa = -1.0;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.stop_deceleration_m_s2 = 0.0;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.command_slew_V_per_s = (double)NAN;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
+    sdre_controller_config_default(&cfg);
+    cfg.startup_speed_m_s = -0.1;
+    assert_int_equal(sdre_controller_init(&ctl, &cfg), SDRE_INVALID_INPUT);
 }
 
 static void test_report_of_a_safe_tick(void **state)
@@ -415,6 +450,180 @@ static void test_non_finite_command(void **state)
     assert_int_equal(f->ctl.fault_ticks, 1);
 }
 
+static void test_startup_sequence(void **state)
+{
+    /* Default start-up: hold the measured 10 mm for 20 ms, then close the 10 mm to the setpoint
+     * at 0.05 m/s (200 ticks of 50 um), then follow; the reference never jumps. */
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    const sdre_setpoint sp = {0.02, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double last = 0.01;
+    int k;
+    sdre_controller_config_default(&f->cfg);
+    f->cfg.frozen_ticks = 0u; /* constant readings */
+    reinit(f);
+    set_readings(&f->dbl, 0.01, 1e6, 0.3); /* spool in the dead band: no flow, no residual */
+    for (k = 0; k < 20; ++k) {
+        assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, &sp, &rep),
+                             SDRE_TICK_SAFE);
+        ASSERT_CLOSE(rep.reference[SDRE_X_Y], 0.01, 1e-12, 0.0);
+        assert_true(rep.reference[SDRE_X_YDOT] == 0.0);
+        assert_true(f->dbl.last_out.valve_enable);
+    }
+    for (k = 20; k < 221; ++k) {
+        sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, &sp, &rep);
+        ASSERT_CLOSE(rep.reference[SDRE_X_Y], 0.01 + 5e-5 * (k - 20), 1e-9, 1e-3);
+        assert_true(fabs(rep.reference[SDRE_X_Y] - last) <= 5e-5 + 1e-12);
+        last = rep.reference[SDRE_X_Y];
+    }
+    sdre_controller_step(&f->ctl, &f->hal, 0.221, &sp, &rep);
+    assert_int_equal(rep.phase, SDRE_PHASE_FOLLOW);
+    assert_true(rep.reference[SDRE_X_Y] == 0.02 && rep.reference[SDRE_X_YDOT] == 0.0);
+    assert_int_equal(rep.faults, 0u);
+}
+
+static void test_reset_keeps_present_causes(void **state)
+{
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    uint32_t remaining = 0u;
+    const uint32_t all_frozen = SDRE_FAULT_POSITION_FROZEN | SDRE_FAULT_PRESSURE_A_FROZEN |
+                                SDRE_FAULT_PRESSURE_B_FROZEN | SDRE_FAULT_SPOOL_FROZEN;
+    int k;
+    f->cfg.frozen_ticks = 10u;
+    reinit(f);
+    set_readings(&f->dbl, 0.01, 1e6, 0.3);
+    for (k = 0; k < 10; ++k) {
+        assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, NULL, &rep),
+                             SDRE_TICK_SAFE);
+    }
+    /* the 11th identical reading: every channel frozen, safe */
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.010, NULL, &rep), SDRE_TICK_SAFE);
+    assert_int_equal(rep.faults, all_frozen);
+    /* still frozen: the reset keeps all four */
+    assert_false(sdre_controller_reset(&f->ctl, &remaining));
+    assert_int_equal(remaining, all_frozen);
+    /* the position comes alive (one LSB = 6.1 um): only its bit clears */
+    set_readings(&f->dbl, 0.01 + 6.2e-6, 1e6, 0.3);
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.011, NULL, &rep), SDRE_TICK_SAFE);
+    assert_false(sdre_controller_reset(&f->ctl, &remaining));
+    assert_int_equal(remaining, all_frozen & ~(uint32_t)SDRE_FAULT_POSITION_FROZEN);
+    assert_int_equal(f->ctl.faults_latched, remaining);
+    /* all alive: cleared, and the start-up sequence begins again (hold the measured position) */
+    set_readings(&f->dbl, 0.01, 1.01e6, 0.31);
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.012, NULL, &rep), SDRE_TICK_SAFE);
+    assert_true(sdre_controller_reset(&f->ctl, &remaining));
+    assert_int_equal(remaining, 0u);
+    assert_int_equal(f->ctl.sup.phase, SDRE_PHASE_STARTUP_HOLD);
+    assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 0.013, NULL, &rep),
+                         SDRE_TICK_SAFE);
+    /* the E-stop: kept while pressed, cleared once released */
+    f->dbl.in.estop_pressed = true;
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.014, NULL, &rep), SDRE_TICK_SAFE);
+    assert_false(f->dbl.last_out.valve_enable);
+    assert_false(sdre_controller_reset(&f->ctl, &remaining));
+    assert_true((remaining & SDRE_FAULT_ESTOP) != 0u);
+    f->dbl.in.estop_pressed = false;
+    set_readings(&f->dbl, 0.01 + 6.2e-6, 1e6, 0.3);
+    sdre_controller_step(&f->ctl, &f->hal, 0.015, NULL, &rep);
+    assert_true(sdre_controller_reset(&f->ctl, &remaining));
+    assert_true(sdre_controller_reset(&f->ctl, NULL)); /* nothing latched: true */
+    assert_false(sdre_controller_reset(NULL, &remaining));
+    assert_int_equal(remaining, 0xFFFFFFFFu);
+}
+
+/* Run the fixture with a following-error detector of 5 mm over 3 ticks and action @p action
+ * against a setpoint 40 mm away; returns the report of the 5th tick. */
+static sdre_tick_outcome following_error_run(fixture *f, sdre_fault_action action,
+                                             const sdre_setpoint *sp, sdre_tick_report *rep)
+{
+    sdre_tick_outcome out = SDRE_TICK_SAFE;
+    int k;
+    f->cfg.following_error_m = 0.005;
+    f->cfg.following_error_ticks = 3u;
+    f->cfg.following_error_action = action;
+    reinit(f);
+    set_readings(&f->dbl, 0.01, 1e6, 0.3);
+    for (k = 0; k < 5; ++k) {
+        out = sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, sp, rep);
+        assert_int_equal(rep->faults != 0u, k >= 2); /* the 3rd tick latches */
+    }
+    return out;
+}
+
+static void test_limit_actions(void **state)
+{
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    sdre_setpoint sp = {0.05, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int k;
+    /* INDICATE: latched and reported, the loop follows the setpoint */
+    assert_int_not_equal(following_error_run(f, SDRE_ACTION_INDICATE, &sp, &rep), SDRE_TICK_SAFE);
+    assert_int_equal(rep.faults, SDRE_FAULT_FOLLOWING_ERROR);
+    assert_int_equal(rep.action, SDRE_ACTION_INDICATE);
+    assert_true(rep.reference[SDRE_X_Y] == 0.05);
+    /* HOLD: the loop holds the position estimated when it latched (the constant 10 mm) */
+    assert_int_not_equal(following_error_run(f, SDRE_ACTION_HOLD, &sp, &rep), SDRE_TICK_SAFE);
+    assert_int_equal(rep.action, SDRE_ACTION_HOLD);
+    assert_int_equal(rep.phase, SDRE_PHASE_HOLD);
+    ASSERT_CLOSE(rep.reference[SDRE_X_Y], 0.01, 1e-12, 0.0);
+    assert_true(f->dbl.last_out.valve_enable);
+    /* VALVE_OFF: the safe command, the enable dropped */
+    assert_int_equal(following_error_run(f, SDRE_ACTION_VALVE_OFF, &sp, &rep), SDRE_TICK_SAFE);
+    assert_false(f->dbl.last_out.valve_enable);
+    assert_true(f->dbl.last_out.valve_V == f->cfg.valve_safe_V);
+    /* STOP on a ramp at 0.1 m/s: the reference decelerates at 2 m/s^2 from where it was */
+    sp.velocity_m_s = 0.1;
+    assert_int_not_equal(following_error_run(f, SDRE_ACTION_STOP, &sp, &rep), SDRE_TICK_SAFE);
+    assert_int_equal(rep.phase, SDRE_PHASE_STOP);
+    ASSERT_CLOSE(rep.reference[SDRE_X_YDOT], 0.1 - 2 * 2e-3, 1e-9, 0.0); /* 2nd stop tick */
+    for (k = 5; k < 60; ++k) {
+        sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, &sp, &rep);
+    }
+    assert_true(rep.reference[SDRE_X_YDOT] == 0.0);
+    /* v^2 / (2 a) = 2.5 mm beyond the setpoint's 50 mm */
+    ASSERT_CLOSE(rep.reference[SDRE_X_Y], 0.05 + 0.0025, 1e-6, 0.0);
+    /* a reset once the error has gone: the error is the held reference's, 42.5 mm, so it stays */
+    assert_false(sdre_controller_reset(&f->ctl, NULL));
+    /* the command-limit detector (INDICATE by default) on a saturating command */
+    assert_int_equal(setup(state), 0);
+    f = (fixture *)*state;
+    f->cfg.command_limit_V = 5.0;
+    f->cfg.command_limit_ticks = 3u;
+    reinit(f);
+    sp.position_m = 0.15;
+    sp.velocity_m_s = 0.0;
+    for (k = 0; k < 3; ++k) {
+        assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, &sp, &rep),
+                             SDRE_TICK_SAFE);
+    }
+    assert_int_equal(rep.faults, SDRE_FAULT_COMMAND_LIMIT);
+    assert_true(rep.u_V == 10.0); /* the loop goes on */
+}
+
+static void test_slew_limited_command(void **state)
+{
+    /* 1000 V/s: a setpoint step moves the command by at most 1 V per tick */
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    sdre_setpoint sp = {0.01, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double last;
+    int k;
+    f->cfg.command_slew_V_per_s = 1000.0;
+    reinit(f);
+    set_readings(&f->dbl, 0.01, 0.0, 0.3);
+    sdre_controller_step(&f->ctl, &f->hal, 0.0, &sp, &rep);
+    last = rep.u_V;
+    sp.position_m = 0.02; /* 10 mm x 1000 V/m */
+    for (k = 1; k < 5; ++k) {
+        sdre_controller_step(&f->ctl, &f->hal, 1e-3 * k, &sp, &rep);
+        ASSERT_CLOSE(rep.u_V, last + 1.0, 1e-12, 0.0);
+        assert_true(f->dbl.last_out.valve_V == rep.u_V);
+        last = rep.u_V;
+    }
+    assert_true(rep.u_unlimited_V > last + 1.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -429,6 +638,10 @@ int main(void)
         cmocka_unit_test_setup(test_report_of_a_safe_tick, setup),
         cmocka_unit_test_setup(test_non_finite_command, setup),
         cmocka_unit_test(test_config_validation),
+        cmocka_unit_test_setup(test_startup_sequence, setup),
+        cmocka_unit_test_setup(test_reset_keeps_present_causes, setup),
+        cmocka_unit_test_setup(test_limit_actions, setup),
+        cmocka_unit_test_setup(test_slew_limited_command, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -28,7 +28,8 @@ foreach(lib ${_libs})
 endforeach()
 # The gateways compile with the project's warning contract; mkoctfile takes CFLAGS from the
 # environment (and adds its own -fPIC and include directories).
-string(REPLACE ";" " " _cflags "-O2 -std=c99 ${SDRE_STRICT_C_FLAGS}")
+# (SDRE_SANITIZE: the gateways are instrumented like the libraries they link.)
+string(REPLACE ";" " " _cflags "-O2 -std=c99 ${SDRE_STRICT_C_FLAGS} ${SDRE_SANITIZER_FLAGS}")
 set(_includes "-I$<JOIN:$<TARGET_PROPERTY:sdre_sil_tool,INCLUDE_DIRECTORIES>,;-I>")
 
 set(_mex_files "")

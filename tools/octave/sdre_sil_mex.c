@@ -268,6 +268,14 @@ static mxArray *info_struct(const sdre_sil_result *result)
         case SDRE_SIL_VALUE_BOOL:
             v = mxCreateLogicalScalar(m->flag);
             break;
+        case SDRE_SIL_VALUE_NAMES: {
+            size_t k;
+            v = mxCreateCellMatrix(1, (mwSize)m->name_count);
+            for (k = 0; k < m->name_count; ++k) {
+                mxSetCell(v, (mwIndex)k, mxCreateString(m->names[k]));
+            }
+            break;
+        }
         case SDRE_SIL_VALUE_TEXT:
         default:
             v = mxCreateString(m->text);

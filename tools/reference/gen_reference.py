@@ -3,8 +3,9 @@
 
     python3 tools/reference/gen_reference.py [options]
 
-Writes tests/data/hydraulic_gains.csv (the paper's hydraulic model, eq. (17)-(18)) and
-tests/data/generic_gains.txt (random single-input systems), see docs/reference.md.
+Writes tests/data/hydraulic_gains.csv (the paper's hydraulic model, eq. (17)-(18)),
+tests/data/generic_gains.txt (random single-input systems) and tests/data/generic_stiff_gains.txt
+(stiff, nearly uncontrollable single-input systems), see docs/reference.md.
 
 Method, the same for every row: the SDC matrices A(x), B of the model (or the generic A, B), the
 Hamiltonian H = [A, -B R^-1 B^T; -Q, -A^T], its eigenvalues and right eigenvectors at 60 digits
@@ -22,7 +23,8 @@ Every input is a double and is taken exactly (mpf(float) is exact); so are the m
 parameters. Every output is the double nearest to the 60-digit value, printed with repr().
 
 Needs Python 3 and mpmath only (Debian: python3-mpmath). Deterministic: the random rows come
-from random.Random(seed), the generic cases from random.Random(seed + 1).
+from random.Random(seed), the generic cases from random.Random(seed + 1), the stiff cases from
+random.Random(seed + 2).
 """
 import argparse
 import math
@@ -40,6 +42,7 @@ DPS = 60
 DEFAULT_SEED = 20251216
 DEFAULT_RANDOM_ROWS = 346
 DEFAULT_GENERIC_CASES = 100
+DEFAULT_STIFF_CASES = 40
 
 # Verification thresholds (relative to the sizes of the terms, see verify_solution()).
 RESIDUAL_MAX = mpf('1e-35')       # Riccati residual
@@ -47,11 +50,14 @@ SYMMETRY_MAX = mpf('1e-35')       # |P - P^T| / |P| before symmetrization
 IMAG_MAX = mpf('1e-35')           # imaginary part left in P from the complex eigenvectors
 POLE_MATCH_MAX = mpf('1e-30')     # closed-loop eigenvalue vs stable eigenvalue of H
 AXIS_MIN = mpf('1e-30')           # smallest |Re lambda(H)| / |H| that counts as off the axis
+STIFF_SPAN_MIN = mpf('1e4')       # stiff cases: max |lambda(A)| / min |lambda(A)| at least
+STIFF_REACH_MAX = mpf('1e-3')     # stiff cases: |w^T B| / (|w| |B|) of one left eigenvector w
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 DEFAULT_HYDRAULIC_OUT = os.path.join(REPO, 'tests', 'data', 'hydraulic_gains.csv')
 DEFAULT_GENERIC_OUT = os.path.join(REPO, 'tests', 'data', 'generic_gains.txt')
+DEFAULT_STIFF_OUT = os.path.join(REPO, 'tests', 'data', 'generic_stiff_gains.txt')
 
 # ---- the hydraulic model (paper section III; parameters of section V) ------------------------
 
@@ -435,6 +441,80 @@ def generic_line(case):
     return ' '.join(fields) + ' | ok ' + ' '.join(repr(nearest_double(k)) for k in K), diag
 
 
+# ---- the stiff, nearly uncontrollable cases ---------------------------------------------------
+
+def stiff_cases(seed, count):
+    """Stiff single-input systems with one nearly uncontrollable mode, from random.Random(seed).
+    n in 3..8; eigenvalue magnitudes 10^lo .. 10^(lo + span), lo in U(-3, 0), span in U(4, 6)
+    decades (both ends taken, the rest log-uniform between), each unstable with probability
+    1/4 except the last, which is stable. J upper triangular with these on its diagonal and
+    coupling entries g sqrt(|J_ii| |J_jj|) (g Gaussian) above it, none in its last column, so
+    that e_n^T J = J_nn e_n^T; B' Gaussian with B'_n = delta = 10^U(-8, -4). A = S J S^-1,
+    B = S B' (S Gaussian) at 60 digits, rounded to doubles: B is nearly orthogonal to the left
+    eigenvector e_n^T S^-1 of the stable mode J_nn. Q = C^T C as for the generic cases, r =
+    10^U(-3, 3). All are stabilizable (the only nearly uncontrollable mode is stable)."""
+    rng = random.Random(seed)
+    cases = []
+    for _ in range(count):
+        n = rng.randint(3, 8)
+        lo = rng.uniform(-3.0, 0.0)
+        span = rng.uniform(4.0, 6.0)
+        mags = sorted(10.0 ** (lo + span * rng.random()) for _ in range(n - 2))
+        mags = [10.0 ** lo] + mags + [10.0 ** (lo + span)]
+        rng.shuffle(mags)
+        lam = [m * (1.0 if rng.random() < 0.25 else -1.0) for m in mags]
+        lam[-1] = -abs(lam[-1])
+        delta = 10.0 ** rng.uniform(-8.0, -4.0)
+        S = mp.matrix([[mpf(rng.gauss(0.0, 1.0)) for _ in range(n)] for _ in range(n)])
+        J = mp.zeros(n, n)
+        for i in range(n):
+            J[i, i] = mpf(lam[i])
+            for j in range(i + 1, n - 1):
+                J[i, j] = mpf(rng.gauss(0.0, 1.0)) * mp.sqrt(abs(J[i, i]) * mpf(mags[j]))
+        Bp = mp.matrix([[mpf(rng.gauss(0.0, 1.0))] for _ in range(n)])
+        Bp[n - 1] = mpf(delta)
+        Am = S * J * mp.inverse(S)
+        Bm = S * Bp
+        A = [[nearest_double(Am[i, j]) for j in range(n)] for i in range(n)]
+        B = [nearest_double(Bm[i]) for i in range(n)]
+        rank = rng.randint(1, n)
+        C = [[round(rng.gauss(0.0, 1.0) * 2.0 ** 20) / 2.0 ** 20 for _ in range(n)]
+             for _ in range(rank)]
+        Q = [[math.fsum(C[k][i] * C[k][j] for k in range(rank)) for j in range(n)]
+             for i in range(n)]
+        r = 10.0 ** rng.uniform(-3.0, 3.0)
+        cases.append((n, A, B, Q, r, True))
+    return cases
+
+
+def check_stiff(case):
+    """The construction, checked on the rounded doubles at 60 digits: the eigenvalues of A span
+    at least STIFF_SPAN_MIN, and B is nearly orthogonal to the left eigenvector of a stable
+    eigenvalue (|w^T B| / (|w| |B|) below STIFF_REACH_MAX)."""
+    n, A, B = case[0], case[1], case[2]
+    Am = mp.matrix([[mpf(v) for v in row] for row in A])
+    Bm = mp.matrix([[mpf(v)] for v in B])
+    E, W, _ = mp.eig(Am, left=True, right=True)
+    mags = [abs(e) for e in E]
+    span = max(mags) / min(mags)
+    if not span >= STIFF_SPAN_MIN:
+        raise VerificationError(f'eigenvalues of A span {mp.nstr(span, 3)} < '
+                                f'{mp.nstr(STIFF_SPAN_MIN, 3)}')
+    b_norm = frobenius(Bm)
+    reach = min(abs(mp.fsum(W[k, i] * Bm[i] for i in range(n))) /
+                (mp.sqrt(mp.fsum(abs(W[k, i]) ** 2 for i in range(n))) * b_norm)
+                for k in range(n) if mp.re(E[k]) < 0)
+    if not reach < STIFF_REACH_MAX:
+        raise VerificationError(f'no stable mode nearly uncontrollable (smallest |w^T B| / '
+                                f'(|w| |B|) {mp.nstr(reach, 3)})')
+    return span, reach
+
+
+def stiff_line(case):
+    check_stiff(case)
+    return generic_line(case)
+
+
 # ---- files ------------------------------------------------------------------------------------
 
 def command_line(argv):
@@ -482,6 +562,26 @@ def generic_header(args, command, count):
     ]
 
 
+def stiff_header(args, command, count):
+    return [
+        '# Stiff, nearly uncontrollable single-input LQR gains, one case a line (format of '
+        'generic_gains.txt):',
+        '# n  A(n*n, row-major)  B(n)  Q(n*n, row-major, symmetric PSD)  r  |  status  K(n)',
+        '# status ok: u = -K x minimises the integral of x^T Q x + r u^2.',
+        f'# Generator: tools/reference/gen_reference.py (mpmath {mpmath.__version__}, '
+        f'mp.dps = {DPS}); see docs/reference.md.',
+        f'# Command: {command}',
+        f'# Seed: {args.seed + 2} (cases from random.Random({args.seed + 2}))',
+        f'# Cases: {count}, n = 3..8: eigenvalues of A over 4..6 decades, B nearly orthogonal to '
+        'the left eigenvector of a stable mode (controllability 1e-8..1e-4)',
+        f'# Verified: eigenvalues of A span >= {mp.nstr(STIFF_SPAN_MIN, 2)}, a stable mode with '
+        f'|w^T B| / (|w| |B|) < {mp.nstr(STIFF_REACH_MAX, 2)}; Riccati residual < '
+        f'{mp.nstr(RESIDUAL_MAX, 2)} relative, P symmetric PSD, A - B K stable with poles at the '
+        f'stable eigenvalues of H (to {mp.nstr(POLE_MATCH_MAX, 2)}).',
+        '# Numbers: repr() of the double nearest to the 60-digit value; inputs are exact doubles.',
+    ]
+
+
 def parse_selection(text, count, what):
     if text is None:
         return None
@@ -521,33 +621,43 @@ def main(argv):
                          f'default {DEFAULT_RANDOM_ROWS}')
     ap.add_argument('--generic-cases', type=int, default=DEFAULT_GENERIC_CASES,
                     help=f'generic cases; default {DEFAULT_GENERIC_CASES}')
+    ap.add_argument('--stiff-cases', type=int, default=DEFAULT_STIFF_CASES,
+                    help=f'stiff, nearly uncontrollable cases; default {DEFAULT_STIFF_CASES}')
     ap.add_argument('--hydraulic-out', default=DEFAULT_HYDRAULIC_OUT,
                     help='hydraulic table to write; default tests/data/hydraulic_gains.csv')
     ap.add_argument('--generic-out', default=DEFAULT_GENERIC_OUT,
                     help='generic cases to write; default tests/data/generic_gains.txt')
+    ap.add_argument('--stiff-out', default=DEFAULT_STIFF_OUT,
+                    help='stiff cases to write; default tests/data/generic_stiff_gains.txt')
     ap.add_argument('--rows', help='compute only these hydraulic rows (1-based, comma separated; '
                                    'the header line and no comments are written)')
     ap.add_argument('--cases', help='compute only these generic cases (1-based, comma '
                                     'separated; no comments are written)')
+    ap.add_argument('--stiff', help='compute only these stiff cases (1-based, comma '
+                                    'separated; no comments are written)')
     ap.add_argument('--quiet', action='store_true', help='no progress on stderr')
     args = ap.parse_args(argv)
-    if args.random_rows < 0 or args.generic_cases < 0:
+    if args.random_rows < 0 or args.generic_cases < 0 or args.stiff_cases < 0:
         ap.error('counts must be >= 0')
     mp.dps = DPS
     command = command_line(argv)
 
     rows = list(EDGE_ROWS) + random_rows(args.seed, args.random_rows)
     cases = generic_cases(args.seed + 1, args.generic_cases)
-    partial = args.rows is not None or args.cases is not None
+    stiff = stiff_cases(args.seed + 2, args.stiff_cases)
+    partial = args.rows is not None or args.cases is not None or args.stiff is not None
     pick_rows = parse_selection(args.rows, len(rows), 'rows')
     pick_cases = parse_selection(args.cases, len(cases), 'cases')
+    pick_stiff = parse_selection(args.stiff, len(stiff), 'stiff')
     if partial:
         # Only what was asked for: --rows alone writes no generic file and the reverse.
         pick_rows = pick_rows or []
         pick_cases = pick_cases or []
+        pick_stiff = pick_stiff or []
     else:
         pick_rows = list(range(1, len(rows) + 1))
         pick_cases = list(range(1, len(cases) + 1))
+        pick_stiff = list(range(1, len(stiff) + 1))
 
     def progress(msg):
         if not args.quiet:
@@ -592,6 +702,21 @@ def main(argv):
                     progress(f'generic {count}/{len(pick_cases)}, '
                              f'{time.monotonic() - start:.0f} s')
             written.append((args.generic_out, write_atomically(args.generic_out, lines)))
+        t_gen = time.monotonic() - start
+        if pick_stiff:
+            lines = [] if partial else stiff_header(args, command, args.stiff_cases)
+            for count, i in enumerate(pick_stiff, 1):
+                try:
+                    line, diag = stiff_line(stiff[i - 1])
+                except VerificationError as exc:
+                    raise SystemExit(f'stiff case {i} (n = {stiff[i - 1][0]}): {exc}')
+                for key in worst:
+                    worst[key] = max(worst[key], diag[key])
+                lines.append(line)
+                if count % 25 == 0:
+                    progress(f'stiff {count}/{len(pick_stiff)}, '
+                             f'{time.monotonic() - start:.0f} s')
+            written.append((args.stiff_out, write_atomically(args.stiff_out, lines)))
         # Everything computed and verified: only now replace the files.
         for final, tmp in written:
             os.replace(tmp, final)
@@ -601,7 +726,8 @@ def main(argv):
             os.unlink(tmp)
     total = time.monotonic() - start
     progress(f'{len(pick_rows)} hydraulic rows in {t_hyd:.1f} s, {len(pick_cases)} generic '
-             f'cases in {total - t_hyd:.1f} s; worst residual {mp.nstr(worst["residual"], 3)}, '
+             f'cases in {t_gen - t_hyd:.1f} s, {len(pick_stiff)} stiff cases in '
+             f'{total - t_gen:.1f} s; worst residual {mp.nstr(worst["residual"], 3)}, '
              f'worst pole match {mp.nstr(worst["pole_match"], 3)}')
     return 0
 

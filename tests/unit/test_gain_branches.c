@@ -1,0 +1,206 @@
+/* The structured gain route's guards, one condition at a time: every non-finite SDC entry, the
+ * rules that make the pair unstabilizable, overflowing data, a quintic that underflows, a warm
+ * start that cannot converge, and a lightly damped closed loop. The contract is the header's
+ * (sdre_gain.h); K must stay untouched on every status but SDRE_OK. */
+#include "test_util.h"
+#include "sdre.h"
+
+#include <float.h>
+#include <string.h>
+
+#define K_SENTINEL 12345.0
+
+/* SDC entries of the default model at a state well outside the dead band. */
+static void open_valve_sdc(sdre_sdc *sdc)
+{
+    sdre_model_params p;
+    const double x[SDRE_MODEL_N] = {0.05, 0.01, 2.0e6, 0.0, 1.5};
+    sdre_model_params_default(&p);
+    assert_int_equal(sdre_model_sdc(&p, x, sdc), SDRE_OK);
+    assert_true(sdc->a35 != 0.0);
+}
+
+static void fill_sentinel(double K[SDRE_MODEL_N])
+{
+    size_t i;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        K[i] = K_SENTINEL;
+    }
+}
+
+static void assert_untouched(const double K[SDRE_MODEL_N])
+{
+    size_t i;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        assert_true(K[i] == K_SENTINEL);
+    }
+}
+
+static sdre_status structured(const sdre_sdc *sdc, double q, double r, double K[SDRE_MODEL_N])
+{
+    sdre_structured_ws ws;
+    sdre_structured_ws_init(&ws);
+    fill_sentinel(K);
+    return sdre_gain_structured(sdc, q, r, &ws, K);
+}
+
+static void test_null_workspaces_are_ignored(void **state)
+{
+    (void)state;
+    /* documented as resets; NULL must not be dereferenced */
+    sdre_structured_ws_init(NULL);
+    sdre_gain_ws_init(NULL);
+}
+
+static void test_each_nonfinite_entry_is_invalid(void **state)
+{
+    sdre_sdc base, sdc;
+    double K[SDRE_MODEL_N];
+    double *const fields[] = {&sdc.a11, &sdc.a13, &sdc.a15, &sdc.a31,
+                              &sdc.a35, &sdc.a44, &sdc.a45, &sdc.b4};
+    const double bad[] = {(double)NAN, (double)INFINITY, -(double)INFINITY};
+    size_t f, b;
+    (void)state;
+    open_valve_sdc(&base);
+    for (f = 0; f < sizeof fields / sizeof fields[0]; ++f) {
+        for (b = 0; b < sizeof bad / sizeof bad[0]; ++b) {
+            sdc = base;
+            *fields[f] = bad[b];
+            assert_int_equal(structured(&sdc, 1e6, 1.0, K), SDRE_INVALID_INPUT);
+            assert_untouched(K);
+        }
+    }
+}
+
+static void test_weights_and_pointers(void **state)
+{
+    sdre_sdc sdc;
+    sdre_structured_ws ws;
+    double K[SDRE_MODEL_N];
+    (void)state;
+    open_valve_sdc(&sdc);
+    sdre_structured_ws_init(&ws);
+    fill_sentinel(K);
+    assert_int_equal(sdre_gain_structured(NULL, 1e6, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, NULL, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &ws, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, (double)NAN, 1.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, (double)INFINITY, 1.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, 1e6, (double)NAN, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, 1e6, (double)INFINITY, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, 1e6, 0.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, 1e6, -1.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(structured(&sdc, -1.0, 1.0, K), SDRE_INVALID_INPUT);
+    /* q/r overflows: both finite, the ratio not representable */
+    assert_int_equal(structured(&sdc, 1e300, 1e-300, K), SDRE_INVALID_INPUT);
+    assert_untouched(K);
+    /* the same through sdre_gain_sdc, and a method outside the enum */
+    {
+        sdre_gain_ws gws;
+        sdre_gain_ws_init(&gws);
+        assert_int_equal(sdre_gain_sdc(&sdc, 1e6, 1.0, SDRE_METHOD_STRUCTURED, NULL, K),
+                         SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_gain_sdc(&sdc, 1e300, 1e-300, SDRE_METHOD_STRUCTURED, &gws, K),
+                         SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_gain_sdc(&sdc, 1e6, 1.0, (sdre_gain_method)77, &gws, K),
+                         SDRE_INVALID_INPUT);
+        assert_untouched(K);
+    }
+}
+
+static void test_unstabilizable_rules(void **state)
+{
+    sdre_sdc base, sdc;
+    double K[SDRE_MODEL_N];
+    (void)state;
+    open_valve_sdc(&base);
+    /* no flow (dead band): the position mode is unreachable */
+    sdc = base;
+    sdc.a35 = 0.0;
+    assert_int_equal(structured(&sdc, 1e6, 1.0, K), SDRE_NOT_STABILIZABLE);
+    /* nothing weighted: the position integrator is undetectable */
+    sdc = base;
+    assert_int_equal(structured(&sdc, 0.0, 1.0, K), SDRE_NOT_STABILIZABLE);
+    /* no input gain: u reaches nothing */
+    sdc = base;
+    sdc.b4 = 0.0;
+    assert_int_equal(structured(&sdc, 1e6, 1.0, K), SDRE_NOT_STABILIZABLE);
+    /* no pressure force: the load pressure cannot move the piston */
+    sdc = base;
+    sdc.a13 = 0.0;
+    assert_int_equal(structured(&sdc, 1e6, 1.0, K), SDRE_NOT_STABILIZABLE);
+    assert_untouched(K);
+}
+
+static void test_overflowing_quintic_does_not_converge(void **state)
+{
+    sdre_sdc sdc;
+    double K[SDRE_MODEL_N];
+    (void)state;
+    open_valve_sdc(&sdc);
+    /* (a13 a31)^2 overflows: the quintic's coefficients are not finite */
+    sdc.a13 = 1e160;
+    sdc.a31 = -1e160;
+    assert_int_equal(structured(&sdc, 1e6, 1.0, K), SDRE_NO_CONVERGENCE);
+    assert_untouched(K);
+}
+
+static void test_underflowing_quintic_does_not_converge(void **state)
+{
+    sdre_sdc sdc;
+    sdre_structured_ws ws;
+    double K[SDRE_MODEL_N];
+    (void)state;
+    open_valve_sdc(&sdc);
+    /* d = a13 a35 = 1e-200: d^2 underflows to 0, so the quintic's constant term is 0 and zero
+     * is not a root of any stabilizable problem: not a solution */
+    sdc.a13 = 1.0;
+    sdc.a35 = 1e-200;
+    sdre_structured_ws_init(&ws);
+    ws.warm = true; /* a failed solve must leave a cold start behind */
+    fill_sentinel(K);
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K), SDRE_NO_CONVERGENCE);
+    assert_false(ws.warm);
+    assert_untouched(K);
+}
+
+static void test_warm_start_far_away_falls_back_to_cold(void **state)
+{
+    sdre_sdc sdc;
+    sdre_structured_ws cold, warm;
+    double K_cold[SDRE_MODEL_N], K_warm[SDRE_MODEL_N];
+    size_t i;
+    (void)state;
+    open_valve_sdc(&sdc);
+    sdre_structured_ws_init(&cold);
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &cold, K_cold), SDRE_OK);
+    /* Finite starting points twenty decades from the roots: Aberth closes in on them by a
+     * constant factor a sweep, far more sweeps than the cap. The solve must still answer, with
+     * the gain of a cold start. */
+    sdre_structured_ws_init(&warm);
+    warm.warm = true;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        warm.w_roots[i].re = 1e30 * (double)(i + 1u);
+        warm.w_roots[i].im = 1e29 * (double)(i + 1u);
+    }
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &warm, K_warm), SDRE_OK);
+    assert_true(warm.warm);
+    assert_true(warm.sweeps > SDRE_STRUCTURED_MAX_SWEEPS); /* the warm attempt used its cap */
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        assert_true(K_warm[i] == K_cold[i]);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_null_workspaces_are_ignored),
+        cmocka_unit_test(test_each_nonfinite_entry_is_invalid),
+        cmocka_unit_test(test_weights_and_pointers),
+        cmocka_unit_test(test_unstabilizable_rules),
+        cmocka_unit_test(test_overflowing_quintic_does_not_converge),
+        cmocka_unit_test(test_underflowing_quintic_does_not_converge),
+        cmocka_unit_test(test_warm_start_far_away_falls_back_to_cold),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,157 @@
+/* Pole placement and QR's guards and rare paths against closed forms: the double integrator's
+ * gain, every non-finite input, poles not closed under conjugation, a zero input vector, a gain
+ * that overflows; QR on a defective 2x2 block (equal eigenvalues, w = 0) and on a block whose
+ * eigenvalues overflow. */
+#include "test_util.h"
+#include "sdre.h"
+
+#include <float.h>
+#include <string.h>
+
+/* x1' = x2, x2' = u: char. polynomial of A - B K is s^2 + k2 s + k1. */
+static const double k_A[4] = {0.0, 1.0, 0.0, 0.0};
+static const double k_B[2] = {0.0, 1.0};
+
+static sdre_status place2(const double *A, const double *B, sdre_complex p0, sdre_complex p1,
+                          double K[2])
+{
+    sdre_complex poles[2];
+    poles[0] = p0;
+    poles[1] = p1;
+    K[0] = K[1] = 99.0;
+    return sdre_place_single_input(2, A, B, poles, 0.0, K);
+}
+
+static sdre_complex c(double re, double im)
+{
+    sdre_complex z;
+    z.re = re;
+    z.im = im;
+    return z;
+}
+
+static void test_double_integrator(void **state)
+{
+    double K[2];
+    (void)state;
+    /* (s + 1)(s + 2) = s^2 + 3 s + 2 */
+    assert_int_equal(place2(k_A, k_B, c(-1.0, 0.0), c(-2.0, 0.0), K), SDRE_OK);
+    ASSERT_CLOSE(K[0], 2.0, 1e-13, 1e-300);
+    ASSERT_CLOSE(K[1], 3.0, 1e-13, 1e-300);
+    /* (s + 1)^2 + 4 = s^2 + 2 s + 5, the pair in either order */
+    assert_int_equal(place2(k_A, k_B, c(-1.0, -2.0), c(-1.0, 2.0), K), SDRE_OK);
+    ASSERT_CLOSE(K[0], 5.0, 1e-13, 1e-300);
+    ASSERT_CLOSE(K[1], 2.0, 1e-13, 1e-300);
+}
+
+static void test_place_invalid_input(void **state)
+{
+    double A[4], B[2], K[2];
+    const sdre_complex ok[2] = {{-1.0, 0.0}, {-2.0, 0.0}};
+    size_t i;
+    (void)state;
+    K[0] = K[1] = 99.0;
+    assert_int_equal(sdre_place_single_input(2, NULL, k_B, ok, 0.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, k_A, NULL, ok, 0.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, k_A, k_B, NULL, 0.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, k_A, k_B, ok, 0.0, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(0, k_A, k_B, ok, 0.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(SDRE_MAX_N + 1u, k_A, k_B, ok, 0.0, K),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, k_A, k_B, ok, -1.0, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_place_single_input(2, k_A, k_B, ok, (double)NAN, K), SDRE_INVALID_INPUT);
+    for (i = 0; i < 4; ++i) {
+        memcpy(A, k_A, sizeof A);
+        A[i] = (double)NAN;
+        assert_int_equal(place2(A, k_B, ok[0], ok[1], K), SDRE_INVALID_INPUT);
+    }
+    for (i = 0; i < 2; ++i) {
+        memcpy(B, k_B, sizeof B);
+        B[i] = (double)INFINITY;
+        assert_int_equal(place2(k_A, B, ok[0], ok[1], K), SDRE_INVALID_INPUT);
+    }
+    assert_int_equal(place2(k_A, k_B, c((double)NAN, 0.0), ok[1], K), SDRE_INVALID_INPUT);
+    assert_int_equal(place2(k_A, k_B, ok[0], c(-1.0, (double)NAN), K), SDRE_INVALID_INPUT);
+    /* not closed under conjugation: a lone complex pole last, real parts apart, imaginary parts
+     * not opposite, a complex pole next to a real one */
+    assert_int_equal(place2(k_A, k_B, ok[0], c(-1.0, 1.0), K), SDRE_INVALID_INPUT);
+    assert_int_equal(place2(k_A, k_B, c(-1.0, 1.0), c(-2.0, -1.0), K), SDRE_INVALID_INPUT);
+    assert_int_equal(place2(k_A, k_B, c(-1.0, 1.0), c(-1.0, 2.0), K), SDRE_INVALID_INPUT);
+    assert_int_equal(place2(k_A, k_B, c(-1.0, 1e-20), c(-1.0, 0.0), K), SDRE_INVALID_INPUT);
+    assert_true(K[0] == 99.0 && K[1] == 99.0);
+}
+
+static void test_place_unreachable_and_overflow(void **state)
+{
+    const double zero_B[2] = {0.0, 0.0};
+    double K[2];
+    (void)state;
+    /* u reaches nothing: not controllable even with tolerance 0 */
+    assert_int_equal(place2(k_A, zero_B, c(-1.0, 0.0), c(-2.0, 0.0), K), SDRE_NOT_STABILIZABLE);
+    /* k1 = p0 p1 = 1e400 is not a double */
+    assert_int_equal(place2(k_A, k_B, c(-1e200, 0.0), c(-1e200, 0.0), K), SDRE_NO_CONVERGENCE);
+    assert_true(K[0] == 99.0 && K[1] == 99.0);
+}
+
+static void test_hqr_guards(void **state)
+{
+    double h[4] = {1.0, 2.0, 3.0, 4.0};
+    sdre_complex eig[2];
+    (void)state;
+    assert_int_equal(sdre_hqr(2, 2, NULL, eig), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hqr(2, 2, h, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hqr(0, 2, h, eig), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hqr(SDRE_LINALG_MAX_N + 1u, SDRE_LINALG_MAX_N + 1u, h, eig),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hqr(2, 1, h, eig), SDRE_INVALID_INPUT);
+    h[2] = (double)INFINITY;
+    assert_int_equal(sdre_hqr(2, 2, h, eig), SDRE_INVALID_INPUT);
+}
+
+static void test_hqr_defective_block(void **state)
+{
+    /* [[2, 0], [1, 2]]: one eigenvalue 2 twice (a Jordan block), found as a 2x2 block whose
+     * discriminant and off-diagonal product are both exactly 0 */
+    double h[4] = {2.0, 0.0, 1.0, 2.0};
+    sdre_complex eig[2];
+    (void)state;
+    assert_int_equal(sdre_hqr(2, 2, h, eig), SDRE_OK);
+    assert_true(eig[0].re == 2.0 && eig[0].im == 0.0);
+    assert_true(eig[1].re == 2.0 && eig[1].im == 0.0);
+}
+
+static void test_hqr_overflowing_eigenvalues(void **state)
+{
+    /* [[M, M], [-M, M]] has eigenvalues M (1 +/- i); the block's discriminant -M^2 overflows */
+    const double M = 1e200;
+    double h[4];
+    sdre_complex eig[2];
+    (void)state;
+    h[0] = M;
+    h[1] = M;
+    h[2] = -M;
+    h[3] = M;
+    assert_int_equal(sdre_hqr(2, 2, h, eig), SDRE_NO_CONVERGENCE);
+    /* a tenth of the size is representable: M (1 +/- i) */
+    h[0] = 1e100;
+    h[1] = 1e100;
+    h[2] = -1e100;
+    h[3] = 1e100;
+    assert_int_equal(sdre_hqr(2, 2, h, eig), SDRE_OK);
+    ASSERT_CLOSE(eig[0].re, 1e100, 1e-15, 1e-300);
+    ASSERT_CLOSE(fabs(eig[0].im), 1e100, 1e-15, 1e-300);
+    assert_true(eig[1].im == -eig[0].im);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_double_integrator),
+        cmocka_unit_test(test_place_invalid_input),
+        cmocka_unit_test(test_place_unreachable_and_overflow),
+        cmocka_unit_test(test_hqr_guards),
+        cmocka_unit_test(test_hqr_defective_block),
+        cmocka_unit_test(test_hqr_overflowing_eigenvalues),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
