@@ -309,6 +309,7 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     }
     cfg = &c->cfg;
     ++c->ticks;
+    (void)memset(&law, 0, sizeof law); /* defined on every path, also where the law does not run */
 
     /* Acquisition: the tick's time and readings; the frozen-reading check sees every reading,
      * also while a fault is latched, so that a reset knows whether a channel lives again. */
@@ -389,7 +390,10 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     if (outcome == SDRE_TICK_SAFE) {
         ++c->fault_ticks;
     } else {
-        if (law_ran && law.saturated) {
+        /* Saturated is what went out: the slew limit may hold a command off the DAC limit the
+         * law reached (or the law's limited command may be slewed to a limit from below). */
+        law.saturated = out.valve_V <= cfg->dac_min_V || out.valve_V >= cfg->dac_max_V;
+        if (law.saturated) {
             ++c->saturated_ticks;
         }
         if (cfg->mode == SDRE_MODE_TRACKING) {

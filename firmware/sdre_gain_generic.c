@@ -84,8 +84,12 @@ static void lu_solve(const complex_lu *f, const sdre_complex *b, sdre_complex *x
         }
         y[i] = v;
     }
-    for (i = n; i-- > 0;) {
-        sdre_complex v = y[i];
+    i = n;
+    while (i > 0u) {
+        sdre_complex v;
+        --i;
+        /* cppcheck-suppress uninitvar ; y[0 .. n-1] were all written by the forward loop */
+        v = y[i];
         for (j = i + 1; j < n; ++j) {
             v = cx_sub(v, cx_mul(f->lu[i * n + j], x[j]));
         }
@@ -248,7 +252,7 @@ sdre_status sdre_hamiltonian_eigenvalues(size_t n, const double *A, const double
     if (st != SDRE_OK) {
         return st;
     }
-    memcpy(eig, ws->eig, sizeof(sdre_complex) * 2 * n);
+    (void)memcpy(eig, ws->eig, sizeof(sdre_complex) * 2 * n);
     return SDRE_OK;
 }
 
@@ -291,7 +295,7 @@ static bool lyapunov_solve(sdre_newton_ws *w)
     const double *acl = w->acl, *c = w->c;
     double *lu = w->lu, *y = w->y, *x = w->x;
     size_t i, j, k, row;
-    memset(lu, 0, sizeof(double) * m * m);
+    (void)memset(lu, 0, sizeof(double) * m * m);
     for (i = 0; i < n; ++i) {
         for (j = i; j < n; ++j) {
             row = sym_index(n, i, j);
@@ -330,8 +334,11 @@ static bool lyapunov_solve(sdre_newton_ws *w)
             y[i] -= f * y[k];
         }
     }
-    for (i = m; i-- > 0;) {
-        double v = y[i];
+    i = m;
+    while (i > 0u) {
+        double v;
+        --i;
+        v = y[i];
         for (j = i + 1; j < m; ++j) {
             v -= lu[i * m + j] * y[j];
         }
@@ -422,12 +429,19 @@ static void newton_refine(size_t n, const double *A, const double *B, const doub
                           sdre_newton_ws *pr, double *K)
 {
     double best[SDRE_MAX_N], current[SDRE_MAX_N], next[SDRE_MAX_N];
-    double step2, prev_step2 = HUGE_VAL, best_step2 = HUGE_VAL;
+    double prev_step2 = HUGE_VAL, best_step2 = HUGE_VAL;
     unsigned solve;
     size_t i, j;
+    if (n == 0u) {
+        return; /* nothing to refine (the callers check 1 <= n <= SDRE_MAX_N) */
+    }
+    /* every entry defined, also those past n that the solves never read */
+    (void)memset(best, 0, sizeof best);
+    (void)memset(current, 0, sizeof current);
+    (void)memset(next, 0, sizeof next);
     pr->n = n;
     pr->r = r;
-    memset(pr->a, 0, sizeof pr->a);
+    (void)memset(pr->a, 0, sizeof pr->a);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
             pr->a[i * SDRE_MAX_N + j] = A[i * n + j];
@@ -443,6 +457,7 @@ static void newton_refine(size_t n, const double *A, const double *B, const doub
         }
     }
     for (solve = 0; solve < NEWTON_SOLVES; ++solve) {
+        double step2;
         if (!newton_step(pr, solve > 0u, current, next)) {
             break;
         }
@@ -453,7 +468,7 @@ static void newton_refine(size_t n, const double *A, const double *B, const doub
         if (step2 < best_step2 &&
             (solve == 0u || (step2 < 0.25 * prev_step2 && step2 < NEWTON_TRUST * NEWTON_TRUST))) {
             best_step2 = step2;
-            memcpy(best, current, sizeof(double) * n);
+            (void)memcpy(best, current, sizeof(double) * n);
         }
         if (step2 <= NEWTON_RESOLVED * NEWTON_RESOLVED ||
             (solve > 0u && !(step2 < 0.25 * prev_step2))) {
@@ -461,7 +476,7 @@ static void newton_refine(size_t n, const double *A, const double *B, const doub
                       at the rounding floor (or not converging), further steps cannot help */
         }
         prev_step2 = step2;
-        memcpy(current, next, sizeof(double) * n);
+        (void)memcpy(current, next, sizeof(double) * n);
     }
     for (i = 0; i < n; ++i) {
         K[i] = best[i] / pr->d[i];
@@ -491,7 +506,8 @@ sdre_status sdre_gain_generic_tol(size_t n, const double *A, const double *B, co
             if (count == n) {
                 return SDRE_NOT_STABILIZABLE; /* more than n: cannot happen for a true H */
             }
-            ws->poles[count++] = e;
+            ws->poles[count] = e;
+            ++count;
         }
     }
     if (count != n) {

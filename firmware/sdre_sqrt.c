@@ -23,7 +23,7 @@ double sdre_sqrt_portable(double x)
 {
     double half_x, y, s, scale = 1.0;
     uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
+    (void)memcpy(&bits, &x, sizeof bits);
     if (!((uint32_t)(bits >> 32) - SDRE_SQRT_HI_LOW < SDRE_SQRT_HI_SPAN)) {
         if (!(x > 0.0)) {
             return x == 0.0 ? x : (double)NAN; /* +-0 stay; negatives and NaN give NaN */
@@ -38,12 +38,12 @@ double sdre_sqrt_portable(double x)
             x *= SDRE_SQRT_DOWN;
             scale = SDRE_SQRT_UP_HALF;
         }
-        memcpy(&bits, &x, sizeof bits);
+        (void)memcpy(&bits, &x, sizeof bits);
     }
     /* 1/sqrt(x) to about 3.5 % from the bit pattern: halving the biased exponent halves log2 x. */
     half_x = 0.5 * x;
     bits = UINT64_C(0x5FE6EB50C7B537A9) - (bits >> 1);
-    memcpy(&y, &bits, sizeof y);
+    (void)memcpy(&y, &bits, sizeof y);
     /* Newton on 1/sqrt, y += y (1/2 - x y^2 / 2): the relative error squares,
      * 3.5e-2 -> 1.8e-3 -> 5e-6 -> 4e-11 -> rounding level. */
     y = fma(y, fma(-(half_x * y), y, 0.5), y);

@@ -133,7 +133,8 @@ typedef enum sdre_sim_sil_outcome {
     SDRE_SIM_SIL_NONFINITE = 2     /**< plant state or controller output went non-finite */
 } sdre_sim_sil_outcome;
 
-/** Working memory of a run (about 5 KiB: keep it off small stacks). */
+/** Working memory of a run (about 20 KiB, the controller with its gain workspaces: keep it off
+ *  small stacks). */
 typedef struct sdre_sim_sil {
     sdre_controller controller;
     sdre_sim_rig rig;

@@ -301,8 +301,9 @@ typedef struct sdre_tick_report {
                                               SDRE_NOT_STABILIZABLE on a safe tick */
     uint32_t faults;                     /**< latched fault bits, after this tick's write */
     sdre_tick_outcome outcome;
-    bool saturated;                      /**< the law's command was at a DAC limit (u_V equal
-                                              to dac_min_V or dac_max_V); false on a safe tick */
+    bool saturated;                      /**< the command sent was at a DAC limit (u_V equal
+                                              to dac_min_V or dac_max_V, after the slew limit);
+                                              false on a safe tick */
     sdre_fault_action action;            /**< the action of the latched faults (INDICATE when
                                               none is latched) */
     sdre_supervisor_phase phase;         /**< the reference sequence after this tick */
@@ -362,7 +363,7 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
  * without it slow, small motions keep a static error of about
  * ((v_ep - v_e0)/k_e + K_ve v_ep) / K_y (0.9 mm at q = 1e6), see docs/sil.md.
  * Counters: ticks always; gain_holds (and gain_failures) when the law ran with a held gain;
- * fault_ticks on SDRE_TICK_SAFE; saturated_ticks when the law's command was at a DAC limit.
+ * fault_ticks on SDRE_TICK_SAFE; saturated_ticks when the command sent was at a DAC limit.
  * @param sp reference of this tick (NULL: hold the measured position, zero velocity).
  * @param[out] report what the tick did (may be NULL).
  * @return SDRE_TICK_CONTROL, SDRE_TICK_HELD_GAIN (also while only INDICATE, HOLD or STOP

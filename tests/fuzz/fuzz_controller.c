@@ -194,7 +194,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_input in = {data, size, 0u};
-    static sdre_controller c; /* 5 KiB: kept off the fuzzer's stack, re-initialised each run */
+    static sdre_controller c; /* 18 KiB: kept off the fuzzer's stack, re-initialised each run */
     sdre_controller_config cfg;
     fake_rig rig;
     sdre_hal hal = {&rig_ops, &rig};

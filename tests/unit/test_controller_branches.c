@@ -234,7 +234,8 @@ static void test_null_arguments(void **state)
     assert_int_equal(dbl.reads, 1);
     assert_int_equal(dbl.writes, 1);
     assert_int_equal(g_ctl.ticks, 1u);
-    /* the forced clear of a NULL controller */
+    /* the reset (without a place for the remaining bits) and the forced clear of NULL */
+    assert_false(sdre_controller_reset(NULL, NULL));
     assert_false(sdre_controller_clear_faults(NULL));
     assert_true(sdre_controller_clear_faults(&g_ctl));
 }

@@ -1,6 +1,7 @@
 /* The structured gain route's guards, one condition at a time: every non-finite SDC entry, the
  * rules that make the pair unstabilizable, overflowing data, a quintic that underflows, a warm
- * start that cannot converge, and a lightly damped closed loop. The contract is the header's
+ * start that cannot converge, a lightly damped closed loop, and the generic route's input
+ * checks around the double integrator's closed form. The contract is the header's
  * (sdre_gain.h); K must stay untouched on every status but SDRE_OK. */
 #include "test_util.h"
 #include "sdre.h"
@@ -191,6 +192,69 @@ static void test_warm_start_far_away_falls_back_to_cold(void **state)
     }
 }
 
+/* ---- the generic route's input checks ------------------------------------------------ */
+
+static void test_generic_invalid_input(void **state)
+{
+    /* The double integrator with Q = I, r = 1: K = [1, sqrt(3)] (the LQR closed form), then
+     * each input the header rejects, K untouched. */
+    static sdre_generic_ws ws;
+    const double A[4] = {0.0, 1.0, 0.0, 0.0};
+    const double B[2] = {0.0, 1.0};
+    const double Q[4] = {1.0, 0.0, 0.0, 1.0};
+    double a[4], b[2], q[4];
+    double K[SDRE_MODEL_N];
+    sdre_complex eig[4];
+    size_t i;
+    (void)state;
+    assert_int_equal(sdre_gain_generic(2, A, B, Q, 1.0, &ws, K), SDRE_OK);
+    ASSERT_CLOSE(K[0], 1.0, 1e-10, 0.0);
+    ASSERT_CLOSE(K[1], sqrt(3.0), 1e-10, 0.0);
+    fill_sentinel(K);
+    assert_int_equal(sdre_gain_generic(2, NULL, B, Q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, NULL, Q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, B, NULL, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, B, Q, 1.0, NULL, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, B, Q, 1.0, &ws, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(0, A, B, Q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(SDRE_MAX_N + 1u, A, B, Q, 1.0, &ws, K),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, B, Q, (double)NAN, &ws, K), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_gain_generic(2, A, B, Q, 0.0, &ws, K), SDRE_INVALID_INPUT);
+    for (i = 0; i < 4; ++i) {
+        memcpy(a, A, sizeof a);
+        memcpy(q, Q, sizeof q);
+        a[i] = (double)INFINITY;
+        q[i] = (double)NAN;
+        assert_int_equal(sdre_gain_generic(2, a, B, Q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_gain_generic(2, A, B, q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    }
+    for (i = 0; i < 2; ++i) {
+        memcpy(b, B, sizeof b);
+        b[i] = (double)NAN;
+        assert_int_equal(sdre_gain_generic(2, A, b, Q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    }
+    /* Q not symmetric, Q with a negative diagonal entry */
+    memcpy(q, Q, sizeof q);
+    q[1] = 0.5;
+    assert_int_equal(sdre_gain_generic(2, A, B, q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    memcpy(q, Q, sizeof q);
+    q[3] = -1.0;
+    assert_int_equal(sdre_gain_generic(2, A, B, q, 1.0, &ws, K), SDRE_INVALID_INPUT);
+    assert_untouched(K);
+    /* the eigenvalues alone: the same checks, and a NULL output; then H's closed form, the
+     * roots of s^4 - s^2 + 1 = 0: s = +-(sqrt(3)/2 +- i/2) */
+    assert_int_equal(sdre_hamiltonian_eigenvalues(2, A, B, Q, 1.0, &ws, NULL),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hamiltonian_eigenvalues(2, A, B, Q, -1.0, &ws, eig),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_hamiltonian_eigenvalues(2, A, B, Q, 1.0, &ws, eig), SDRE_OK);
+    for (i = 0; i < 4; ++i) {
+        ASSERT_CLOSE(fabs(eig[i].re), 0.5 * sqrt(3.0), 1e-12, 0.0);
+        ASSERT_CLOSE(fabs(eig[i].im), 0.5, 1e-12, 0.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -201,6 +265,7 @@ int main(void)
         cmocka_unit_test(test_overflowing_quintic_does_not_converge),
         cmocka_unit_test(test_underflowing_quintic_does_not_converge),
         cmocka_unit_test(test_warm_start_far_away_falls_back_to_cold),
+        cmocka_unit_test(test_generic_invalid_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 /* Pole placement and QR's guards and rare paths against closed forms: the double integrator's
  * gain, every non-finite input, poles not closed under conjugation, a zero input vector, a gain
  * that overflows; QR on a defective 2x2 block (equal eigenvalues, w = 0) and on a block whose
- * eigenvalues overflow. */
+ * eigenvalues overflow; polynomial roots with each invalid input, zero coefficients, and warm
+ * starts that are not finite or coincide. */
 #include "test_util.h"
 #include "sdre.h"
 
@@ -143,6 +144,89 @@ static void test_hqr_overflowing_eigenvalues(void **state)
     assert_true(eig[1].im == -eig[0].im);
 }
 
+/* ---- polynomial roots ------------------------------------------------------------------ */
+
+/* Every root in @p want (n of them) has one of @p got within @p tol (absolute). */
+static void assert_roots(const sdre_complex *got, const sdre_complex *want, size_t n, double tol)
+{
+    size_t i, j;
+    for (i = 0; i < n; ++i) {
+        double best = (double)INFINITY;
+        for (j = 0; j < n; ++j) {
+            const double d = hypot(got[j].re - want[i].re, got[j].im - want[i].im);
+            best = d < best ? d : best;
+        }
+        if (!(best <= tol)) {
+            fail_msg("root %g%+gi not found (nearest %.3g away)", want[i].re, want[i].im, best);
+        }
+    }
+}
+
+static void test_poly_roots_guards(void **state)
+{
+    const double ok[3] = {2.0, -3.0, 1.0};
+    double coef[3];
+    sdre_complex roots[SDRE_POLY_MAX_DEGREE];
+    unsigned sweeps = 77u;
+    (void)state;
+    assert_int_equal(sdre_poly_roots(0, ok, false, 50, roots, &sweeps), SDRE_INVALID_INPUT);
+    assert_int_equal(sweeps, 0u);
+    assert_int_equal(sdre_poly_roots(SDRE_POLY_MAX_DEGREE + 1u, ok, false, 50, roots, NULL),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_poly_roots(2, NULL, false, 50, roots, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_poly_roots(2, ok, false, 50, NULL, NULL), SDRE_INVALID_INPUT);
+    memcpy(coef, ok, sizeof coef);
+    coef[1] = (double)NAN;
+    assert_int_equal(sdre_poly_roots(2, coef, false, 50, roots, NULL), SDRE_INVALID_INPUT);
+    memcpy(coef, ok, sizeof coef);
+    coef[0] = 0.0; /* a root at 0: the caller divides it out */
+    assert_int_equal(sdre_poly_roots(2, coef, false, 50, roots, NULL), SDRE_INVALID_INPUT);
+    memcpy(coef, ok, sizeof coef);
+    coef[2] = 0.0; /* not of degree 2 */
+    assert_int_equal(sdre_poly_roots(2, coef, false, 50, roots, NULL), SDRE_INVALID_INPUT);
+    /* no sweep allowed: no convergence */
+    assert_int_equal(sdre_poly_roots(2, ok, false, 0, roots, &sweeps), SDRE_NO_CONVERGENCE);
+}
+
+static void test_poly_roots_zero_coefficients(void **state)
+{
+    /* z^2 - 1 (roots +-1) and z^4 - 16 (roots +-2, +-2i): the Newton polygon skips the zero
+     * coefficients */
+    const double c2[3] = {-1.0, 0.0, 1.0};
+    const double c4[5] = {-16.0, 0.0, 0.0, 0.0, 1.0};
+    const sdre_complex want2[2] = {{1.0, 0.0}, {-1.0, 0.0}};
+    const sdre_complex want4[4] = {{2.0, 0.0}, {-2.0, 0.0}, {0.0, 2.0}, {0.0, -2.0}};
+    sdre_complex roots[SDRE_POLY_MAX_DEGREE];
+    (void)state;
+    assert_int_equal(sdre_poly_roots(2, c2, false, 50, roots, NULL), SDRE_OK);
+    assert_roots(roots, want2, 2, 1e-14);
+    assert_int_equal(sdre_poly_roots(4, c4, false, 50, roots, NULL), SDRE_OK);
+    assert_roots(roots, want4, 4, 1e-13);
+}
+
+static void test_poly_roots_bad_warm_starts(void **state)
+{
+    /* (z - 1)(z - 2)(z - 3) = z^3 - 6 z^2 + 11 z - 6 */
+    const double coef[4] = {-6.0, 11.0, -6.0, 1.0};
+    const sdre_complex want[3] = {{1.0, 0.0}, {2.0, 0.0}, {3.0, 0.0}};
+    sdre_complex roots[SDRE_POLY_MAX_DEGREE];
+    (void)state;
+    /* a start that is not finite: the Newton polygon's instead */
+    roots[0] = c(1.5, 0.0);
+    roots[1] = c((double)NAN, 0.0);
+    roots[2] = c(2.5, 0.0);
+    assert_int_equal(sdre_poly_roots(3, coef, true, 50, roots, NULL), SDRE_OK);
+    assert_roots(roots, want, 3, 1e-13);
+    roots[1] = c(0.0, (double)INFINITY);
+    assert_int_equal(sdre_poly_roots(3, coef, true, 50, roots, NULL), SDRE_OK);
+    assert_roots(roots, want, 3, 1e-13);
+    /* three equal starts: the iterates' distances are 0, the correction is not finite; the
+     * iterates are nudged apart and still converge */
+    roots[0] = roots[1] = roots[2] = c(0.5, 0.5);
+    assert_int_equal(sdre_poly_roots(3, coef, true, 100, roots, NULL), SDRE_OK);
+    assert_roots(roots, want, 3, 1e-12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -152,6 +236,9 @@ int main(void)
         cmocka_unit_test(test_hqr_guards),
         cmocka_unit_test(test_hqr_defective_block),
         cmocka_unit_test(test_hqr_overflowing_eigenvalues),
+        cmocka_unit_test(test_poly_roots_guards),
+        cmocka_unit_test(test_poly_roots_zero_coefficients),
+        cmocka_unit_test(test_poly_roots_bad_warm_starts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 /* The tick stages' guards, one condition at a time: sensor calibrations with each field out of
  * range, readings that overflow, the adaptation's configuration ranges and the ticks it must
- * skip, tracking demands that the model inverse cannot represent, the law at a non-finite state,
- * and the status names outside the enum. Each expectation is the contract in the stage's header
+ * skip, tracking demands that the model inverse cannot represent and one without a setpoint,
+ * the inverse's configuration fields and its rest output when the centring command overflows,
+ * the law at a non-finite state, and the status names outside the enum. Each expectation is the contract in the stage's header
  * or a closed form worked out here. */
 #include "test_util.h"
 #include "sdre.h"
@@ -256,6 +257,92 @@ static void test_tracking_demand_not_representable(void **state)
     assert_hold(&d, sp.position_m);
 }
 
+static void test_tracking_demand_without_setpoint(void **state)
+{
+    /* No setpoint in the tracking mode: hold the estimated 10 mm at rest. The model at rest
+     * needs no load pressure (tanh(0) = 0), no flow, so the centred spool (ve = 0, the blend's
+     * middle) and the command that centres it, k_e u + v_e0 = 0. */
+    sdre_controller_config cfg;
+    sdre_demand d;
+    (void)state;
+    sdre_controller_config_default(&cfg);
+    cfg.mode = SDRE_MODE_TRACKING;
+    memset(&d, 0x5a, sizeof d);
+    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, NULL, k_x, &d), 0u);
+    assert_true(d.x_d[SDRE_X_Y] == k_x[SDRE_X_Y]);
+    assert_true(d.x_d[SDRE_X_YDOT] == 0.0 && d.x_d[SDRE_X_VEDOT] == 0.0);
+    ASSERT_CLOSE(d.x_d[SDRE_X_PL], 0.0, 0.0, 1e-9);
+    ASSERT_CLOSE(d.x_d[SDRE_X_VE], 0.0, 0.0, 1e-12);
+    ASSERT_CLOSE(d.u_ff_V, -cfg.model.spool_bias_V / cfg.model.valve_input_gain, 1e-12, 0.0);
+}
+
+/* ---- model inverse --------------------------------------------------------------------- */
+
+static void test_inverse_config_fields(void **state)
+{
+    /* sdre_inverse.h: each field finite and > 0, the two fractions in (0, 1). */
+    sdre_inverse_config c;
+    double *positive[6];
+    double *fraction[2];
+    size_t f;
+    (void)state;
+    positive[0] = &c.friction_smoothing_speed_m_s;
+    positive[1] = &c.deadband_blend_flow_m3_s;
+    positive[2] = &c.deadband_crossing_time_s;
+    positive[3] = &c.deadband_valve_time_constants;
+    positive[4] = &c.friction_smoothing_acceleration_m_s2;
+    positive[5] = &c.command_limit_V;
+    fraction[0] = &c.pressure_limit_fraction;
+    fraction[1] = &c.saturation_knee_fraction;
+    for (f = 0; f < 6; ++f) {
+        sdre_inverse_config_default(&c);
+        *positive[f] = 0.0;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *positive[f] = (double)NAN;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *positive[f] = (double)INFINITY;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *positive[f] = 1e-9;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_OK);
+    }
+    for (f = 0; f < 2; ++f) {
+        sdre_inverse_config_default(&c);
+        *fraction[f] = 0.0;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *fraction[f] = 1.0;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *fraction[f] = (double)NAN;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
+        *fraction[f] = 0.999;
+        assert_int_equal(sdre_inverse_config_check(&c), SDRE_OK);
+    }
+}
+
+static void test_inverse_rest_output_stays_finite(void **state)
+{
+    /* A rejected reference with parameters that pass their check but whose centring command
+     * -v_e0 / k_e overflows: the output must still be finite (sdre_inverse.h), so the command
+     * is 0 rather than -Inf. */
+    sdre_model_params p;
+    sdre_flat_reference r;
+    sdre_inverse_output o;
+    size_t k;
+    (void)state;
+    sdre_model_params_default(&p);
+    p.spool_bias_V = 1e10;
+    p.valve_input_gain = 1e-300;
+    assert_int_equal(sdre_model_params_check(&p), SDRE_OK);
+    memset(&r, 0, sizeof r);
+    r.y[0] = 0.02;
+    r.y[1] = (double)NAN;
+    assert_int_equal(sdre_inverse_compute(&p, NULL, &r, &o), SDRE_INVERSE_INVALID_INPUT);
+    assert_true(o.command_V == 0.0);
+    assert_true(o.state[SDRE_X_Y] == 0.02);
+    for (k = 0; k < SDRE_MODEL_N; ++k) {
+        assert_true(isfinite(o.state[k]));
+    }
+}
+
 /* ---- law ------------------------------------------------------------------------------- */
 
 static void test_law_at_nonfinite_state(void **state)
@@ -299,6 +386,9 @@ int main(void)
         cmocka_unit_test(test_adaptation_recovers_then_rejects_wrong_sign),
         cmocka_unit_test(test_adaptation_skips),
         cmocka_unit_test(test_tracking_demand_not_representable),
+        cmocka_unit_test(test_tracking_demand_without_setpoint),
+        cmocka_unit_test(test_inverse_config_fields),
+        cmocka_unit_test(test_inverse_rest_output_stays_finite),
         cmocka_unit_test(test_law_at_nonfinite_state),
         cmocka_unit_test(test_status_names_outside_the_enum),
     };

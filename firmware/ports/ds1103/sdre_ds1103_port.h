@@ -136,7 +136,7 @@ void sdre_ds1103_port_tick_begin(sdre_ds1103_port *port);
  * @brief Latch an overrun when the SRT interrupt has been entered more often than ticks began
  *        (a nested entry that RTLib's overrun check turned away). read_inputs, write_outputs and
  *        the program call this.
- * @return nonzero when an overrun is latched.
+ * @return nonzero when an overrun is latched; a NULL @p port reads as an overrun (1).
  */
 int sdre_ds1103_port_overrun_check(sdre_ds1103_port *port);
 
@@ -149,7 +149,8 @@ void sdre_ds1103_port_force_safe(sdre_ds1103_port *port);
 /**
  * @brief DAC unit for a valve command: @p volts / dac_V_per_unit clamped to
  *        [dac_min_unit, dac_max_unit]; NaN gives the safe value's unit (ds1103_dac_write
- *        converts to a 16-bit integer, where NaN is undefined), +/-Inf the clamp ends.
+ *        converts to a 16-bit integer, where NaN is undefined), +/-Inf the clamp ends; 0 for a NULL
+ *        @p port.
  */
 double sdre_ds1103_dac_unit(const sdre_ds1103_port *port, double volts);
 
