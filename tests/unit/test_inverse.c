@@ -527,7 +527,7 @@ static void test_config_and_names(void **state)
     c.deadband_valve_time_constants = 0.0;
     assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
     sdre_inverse_config_default(&c);
-    c.friction_smoothing_acceleration_m_s2 = NAN;
+    c.friction_smoothing_acceleration_m_s2 = (double)NAN;
     assert_int_equal(sdre_inverse_config_check(&c), SDRE_INVALID_INPUT);
     sdre_inverse_config_default(&c);
     c.saturation_knee_fraction = 1.0;

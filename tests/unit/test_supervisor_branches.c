@@ -120,6 +120,14 @@ static void test_limit_runs_end(void **state)
 
 /* ---- controlled stop ----------------------------------------------------------------- */
 
+/* The default configuration, a restarted supervisor and an all-zero setpoint. */
+static void fresh(sdre_controller_config *cfg, sdre_supervisor_state *s, sdre_setpoint *sp)
+{
+    sdre_controller_config_default(cfg);
+    sdre_supervisor_restart(s);
+    memset(sp, 0, sizeof *sp);
+}
+
 static void test_stop_from_negative_speed(void **state)
 {
     /* From -0.1 m/s at 2 m/s^2: 50 ticks to rest over v^2 / (2 a) = 2.5 mm, accelerating
@@ -131,9 +139,7 @@ static void test_stop_from_negative_speed(void **state)
     const double x[SDRE_MODEL_N] = {0.0, 0.0, 0.0, 0.0, 1.0};
     uint32_t k;
     (void)state;
-    sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
-    memset(&sp, 0, sizeof sp);
+    fresh(&cfg, &s, &sp);
     sdre_supervisor_note_reference(&s, 0.02, -0.1);
     for (k = 1; k <= 50u; ++k) {
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_STOP, x, &sp, &s, &buf);
@@ -156,9 +162,7 @@ static void test_stop_from_rest_without_reference(void **state)
     const sdre_setpoint *r;
     const double x[SDRE_MODEL_N] = {0.3, 0.07, 0.0, 0.0, 1.0};
     (void)state;
-    sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
-    memset(&sp, 0, sizeof sp);
+    fresh(&cfg, &s, &sp);
     r = sdre_supervisor_reference(&cfg, SDRE_ACTION_STOP, x, &sp, &s, &buf);
     assert_true(r == &buf && s.phase == SDRE_PHASE_STOP);
     assert_true(r->position_m == 0.07 && r->velocity_m_s == 0.0 && r->acceleration_m_s2 == 0.0);
@@ -175,9 +179,7 @@ static void test_stop_at_the_stroke(void **state)
     const double x[SDRE_MODEL_N] = {0.0, 0.0, 0.0, 0.0, 1.0};
     uint32_t k;
     (void)state;
-    sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
-    memset(&sp, 0, sizeof sp);
+    fresh(&cfg, &s, &sp);
     sdre_supervisor_note_reference(&s, -0.18, -0.4);
     for (k = 0; k < 200u; ++k) {
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_STOP, x, &sp, &s, &buf);
@@ -328,9 +330,7 @@ static void test_approach_after_a_hold(void **state)
     const sdre_setpoint *r;
     double x[SDRE_MODEL_N] = {0.0, 0.029, 0.0, 0.0, 1.0};
     (void)state;
-    sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
-    memset(&sp, 0, sizeof sp);
+    fresh(&cfg, &s, &sp);
     (void)sdre_supervisor_reference(&cfg, SDRE_ACTION_HOLD, x, &sp, &s, &buf);
     x[SDRE_X_Y] = 0.04;
     r = sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf);
