@@ -21,19 +21,25 @@ uint32_t sdre_supervisor_check_estop(const sdre_measurement *m)
     return m->estop_pressed ? (uint32_t)SDRE_FAULT_ESTOP : 0u;
 }
 
+double sdre_supervisor_flow_speed(const sdre_model_params *m, double ve_V, double pl_Pa)
+{
+    const double headroom = m->supply_pressure_Pa - fabs(pl_Pa);
+    const double ve = sdre_model_ve_substitute(m, ve_V);
+    if (!(headroom > 0.0)) {
+        return 0.0;
+    }
+    return sdre_model_flow_coefficient(m, ve) * ve * sdre_sqrt(headroom) / m->piston_area_m2;
+}
+
 /* Frozen position transducer: flow through the valve that the position does not show. */
 static bool position_implausible(const sdre_controller_config *cfg, const double x[SDRE_MODEL_N],
                                  uint32_t *implausible_ticks)
 {
-    const sdre_model_params *m = &cfg->model;
-    const double ve = sdre_model_ve_substitute(m, x[SDRE_X_VE]);
-    const double headroom = m->supply_pressure_Pa - fabs(x[SDRE_X_PL]);
     double flow_speed;
     if (cfg->plausibility_speed_m_s <= 0.0 || cfg->plausibility_ticks == 0u) {
         return false;
     }
-    flow_speed = sdre_model_flow_coefficient(m, ve) * ve * sdre_sqrt(headroom > 0.0 ? headroom : 0.0) /
-                 m->piston_area_m2;
+    flow_speed = sdre_supervisor_flow_speed(&cfg->model, x[SDRE_X_VE], x[SDRE_X_PL]);
     if (fabs(flow_speed) > cfg->plausibility_speed_m_s &&
         fabs(x[SDRE_X_YDOT]) < cfg->plausibility_ratio * fabs(flow_speed)) {
         if (*implausible_ticks < cfg->plausibility_ticks) {
@@ -105,16 +111,6 @@ const char *sdre_fault_name(uint32_t fault)
         }
     }
     return "unknown";
-}
-
-double sdre_supervisor_flow_speed(const sdre_model_params *m, double ve_V, double pl_Pa)
-{
-    const double headroom = m->supply_pressure_Pa - fabs(pl_Pa);
-    const double ve = sdre_model_ve_substitute(m, ve_V);
-    if (!(headroom > 0.0)) {
-        return 0.0;
-    }
-    return sdre_model_flow_coefficient(m, ve) * ve * sdre_sqrt(headroom) / m->piston_area_m2;
 }
 
 uint32_t sdre_supervisor_check_frozen(const sdre_controller_config *cfg,

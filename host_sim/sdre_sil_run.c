@@ -29,6 +29,12 @@ static bool load_trajectory(const char *path, double **t_out, double **y_out, si
         char *end = NULL;
         double tv, yv;
         ++lineno;
+        if (strchr(line, '\n') == NULL && !feof(f)) {
+            /* a line longer than the buffer: its rest would be read as a row of its own */
+            snprintf(msg, msg_len, "%s:%zu: line longer than %zu characters", path, lineno,
+                     sizeof(line) - 2u);
+            goto fail;
+        }
         if (lineno == 1u) {
             continue; /* header */
         }
