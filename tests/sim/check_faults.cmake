@@ -1,7 +1,7 @@
 # sdre-sil's fault metrics end to end.
 # MODE=soak: --duration DURATION --fault-campaign SEED must complete with every injected fault
 #   detected, no false alarm, no forced clear, no non-finite command, and (on stderr) the same
-#   peak resident set after a third of the run as at its end.
+#   peak resident set after a third of the run as at its end (not compared under ASan, SANITIZED).
 # MODE=names: a frozen spool reading from 2 s must give first_fault_s 2.099 s (100 repeats of the
 #   last live reading) and fault_names ["spool_frozen"]; a clean run null and [].
 file(MAKE_DIRECTORY ${WORK})
@@ -31,7 +31,11 @@ if(MODE STREQUAL "soak")
   if(NOT err MATCHES "max RSS ([0-9]+) KiB after 1/3 of the ticks, ([0-9]+) KiB at the end")
     message(FATAL_ERROR "no resident-set line on stderr: ${err}")
   endif()
-  if(NOT CMAKE_MATCH_1 EQUAL CMAKE_MATCH_2)
+  if(SANITIZED)
+    # ASan keeps freed blocks in its quarantine and maps shadow pages as memory is touched, so
+    # the resident set measures the instrumentation; LeakSanitizer checks the run at its exit.
+    message(STATUS "sanitized build: the resident set is not compared (LeakSanitizer runs)")
+  elseif(NOT CMAKE_MATCH_1 EQUAL CMAKE_MATCH_2)
     message(FATAL_ERROR "memory grew: ${CMAKE_MATCH_1} KiB at 1/3, ${CMAKE_MATCH_2} KiB at the end")
   endif()
 else()
