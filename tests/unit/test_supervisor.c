@@ -5,6 +5,7 @@
  * law's command and the safe one. */
 #include "test_util.h"
 #include "sdre_supervisor.h"
+#include "test_measurement.h"
 
 #include <string.h>
 
@@ -233,15 +234,6 @@ static void test_actions_and_names(void **state)
                      SDRE_ACTION_VALVE_OFF);
 }
 
-/* Readings of a state for the frozen and residual checks (SI). */
-static void set_meas(sdre_measurement *m, double y, double pa, double pb, double ve)
-{
-    memset(m, 0, sizeof *m);
-    m->position_m = y;
-    m->pressure_a_Pa = pa;
-    m->pressure_b_Pa = pb;
-    m->spool_V = ve;
-}
 
 static void test_frozen_readings(void **state)
 {

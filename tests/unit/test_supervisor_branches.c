@@ -8,6 +8,7 @@
  * Each expectation is the contract in sdre_supervisor.h or a closed form worked out here. */
 #include "test_util.h"
 #include "sdre_supervisor.h"
+#include "test_measurement.h"
 
 #include <string.h>
 
@@ -67,14 +68,6 @@ static void test_plausibility_without_headroom(void **state)
 
 /* ---- limit runs ---------------------------------------------------------------------- */
 
-static void set_meas(sdre_measurement *m, double y, double pa, double pb, double ve)
-{
-    memset(m, 0, sizeof *m);
-    m->position_m = y;
-    m->pressure_a_Pa = pa;
-    m->pressure_b_Pa = pb;
-    m->spool_V = ve;
-}
 
 static void test_limit_runs_end(void **state)
 {
