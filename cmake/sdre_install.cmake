@@ -1,5 +1,6 @@
-# cmake --install: the core (libsdre_core.a, include/sdre/*.h), a CMake package (find_package(sdre)
-# -> sdre::core), a pkg-config file (sdre.pc), the host tools and the docs (docs/install.md).
+# cmake --install: the core (libsdre_core.a, libsdre_protocol.a, libsdre_excitation.a,
+# include/sdre/*.h), a CMake package (find_package(sdre) -> sdre::core, sdre::protocol,
+# sdre::excitation), a pkg-config file (sdre.pc), the host tools and the docs (docs/install.md).
 # Included at the end of the top-level CMakeLists.txt, when every target exists.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -10,15 +11,22 @@ set(SDRE_INSTALL_PKGCONFIGDIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 set(SDRE_INSTALL_DOCDIR ${CMAKE_INSTALL_DATAROOTDIR}/doc/sdre)
 
 # The same name in the build tree (add_subdirectory, FetchContent) as in the installed package.
+# The reference generator's test protocols and the commissioning excitation are libraries of
+# their own beside the core (a board links them when it runs them; the core's text budget is the
+# tick's): sdre::protocol and sdre::excitation, each using sdre::core.
 set_property(TARGET sdre_core PROPERTY EXPORT_NAME core)
-if(NOT TARGET sdre::core)
-  add_library(sdre::core ALIAS sdre_core)
-endif()
+set_property(TARGET sdre_protocol PROPERTY EXPORT_NAME protocol)
+set_property(TARGET sdre_excitation PROPERTY EXPORT_NAME excitation)
+foreach(_lib core protocol excitation)
+  if(NOT TARGET sdre::${_lib})
+    add_library(sdre::${_lib} ALIAS sdre_${_lib})
+  endif()
+endforeach()
 
 # Core: library and public headers (the generated sdre_version.h beside the others). Installed
 # consumers write #include <sdre/sdre.h>; the headers include each other as "sdre_status.h",
 # which the compiler finds beside the including header.
-install(TARGETS sdre_core EXPORT sdreTargets
+install(TARGETS sdre_core sdre_protocol sdre_excitation EXPORT sdreTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT core
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 file(GLOB _sdre_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/sdre/*.h)

@@ -97,6 +97,12 @@ void sdre_controller_config_default(sdre_controller_config *cfg)
     sdre_inverse_config_default(&cfg->inverse);
     cfg->feedforward_lead_s = 0.5 * cfg->tick_s;
     sdre_adaptation_config_default(&cfg->adaptation);
+    /* docs/tracking.md section 7: at 12 Hz the pressure and position noise leave about 270 N
+     * rms, what the loops' extremes (k_eff) allow; a stick band wider than 2 mm/s holds the
+     * observer's rod still while the rig's still slides into a turn. */
+    cfg->force_observer = true;
+    cfg->force_observer_hz = 12.0;
+    cfg->force_observer_stick_m_s = 0.002;
 }
 
 
@@ -130,7 +136,10 @@ static sdre_status config_check(const sdre_controller_config *cfg)
         sdre_inverse_config_check(&cfg->inverse) != SDRE_OK ||
         sdre_adaptation_config_check(&cfg->adaptation) != SDRE_OK ||
         !isfinite(cfg->feedforward_lead_s) || cfg->feedforward_lead_s < 0.0 ||
-        cfg->feedforward_lead_s > 10.0 * cfg->tick_s) {
+        cfg->feedforward_lead_s > 10.0 * cfg->tick_s ||
+        !sdre_finite_positive(cfg->force_observer_hz) ||
+        !(2.0 * 3.14159265358979323846 * cfg->force_observer_hz * cfg->tick_s < 1.0) ||
+        !sdre_finite_positive(cfg->force_observer_stick_m_s)) {
         return SDRE_INVALID_INPUT;
     }
     if (!isfinite(cfg->frozen_change_V) || cfg->frozen_change_V < 0.0 ||
@@ -177,6 +186,8 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     sdre_adaptation_init(&c->adaptation, &cfg->adaptation, &cfg->model, cfg->spool_filter_hz,
                          cfg->tick_s);
     sdre_demand_lags(cfg, c->estimate_lag_s);
+    sdre_force_observer_init(&c->force_observer, &cfg->model, cfg->force_observer_hz,
+                             cfg->force_observer_stick_m_s, cfg->tick_s);
     st = sdre_gain_hydraulic(&cfg->model, cfg->nominal_state, cfg->q, cfg->r, cfg->method, &c->ws,
                              c->gain);
     if (st != SDRE_OK) {
@@ -196,6 +207,7 @@ static void restart_supervision(sdre_controller *c)
     sdre_supervisor_state kept = c->sup;
     c->implausible_ticks = 0u;
     sdre_estimator_restart(&c->estimator); /* the filters restart from the next valid reading */
+    sdre_force_observer_restart(&c->force_observer);
     sdre_supervisor_restart(&c->sup);
     (void)memcpy(c->sup.frozen_anchor_SI, kept.frozen_anchor_SI, sizeof c->sup.frozen_anchor_SI);
     (void)memcpy(c->sup.frozen_run, kept.frozen_run, sizeof c->sup.frozen_run);
@@ -203,6 +215,15 @@ static void restart_supervision(sdre_controller *c)
     c->sup.active = kept.active;
     c->sup.last_command_V = kept.last_command_V;
     c->sup.has_command = kept.has_command;
+}
+
+bool sdre_controller_set_command_offset(sdre_controller *c, double offset_V)
+{
+    if (c == NULL || !isfinite(offset_V)) {
+        return false;
+    }
+    c->command_offset_V = offset_V;
+    return true;
 }
 
 bool sdre_controller_clear_faults(sdre_controller *c)
@@ -284,6 +305,7 @@ static void fill_report(sdre_tick_report *report, const sdre_controller *c, doub
     report->phase = c->sup.phase;
     report->position_residual_m[0] = c->sup.residual_fast_m;
     report->position_residual_m[1] = c->sup.residual_slow_m;
+    report->specimen_force_estimate_N = c->force_observer.force_N;
 }
 
 sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, double time_s,
@@ -325,6 +347,8 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     if (faults == 0u && sdre_supervisor_action(cfg, c->faults_latched) < SDRE_ACTION_SAFE) {
         sdre_estimator_update(&c->estimator, meas.position_m, meas.pressure_a_Pa,
                               meas.pressure_b_Pa, meas.spool_V);
+        sdre_force_observer_update(&c->force_observer, meas.position_m,
+                                   meas.pressure_a_Pa - meas.pressure_b_Pa);
         sdre_estimator_state(&c->estimator, x);
         faults |= sdre_supervisor_check_state(cfg, x, &c->implausible_ticks);
         faults |= sdre_supervisor_check_residual(cfg, &meas, &c->sup);
@@ -340,9 +364,11 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
                                           sp, &c->sup, &sequence_sp);
     if (cfg->mode == SDRE_MODE_TRACKING) {
         sdre_model_params adapted;
+        const double force[2] = {c->force_observer.force_N, c->force_observer.force_rate_N_s};
         sdre_adaptation_apply(&c->adaptation, &cfg->model, &adapted);
-        faults |= sdre_demand_from_setpoint(cfg, &adapted, c->estimate_lag_s, reference, x,
-                                            &demand);
+        faults |= sdre_demand_from_setpoint_loaded(cfg, &adapted, c->estimate_lag_s, reference,
+                                                   cfg->force_observer ? force : NULL, x,
+                                                   &demand);
     } else {
         faults |= sdre_demand_from_setpoint(cfg, &cfg->model, c->estimate_lag_s, reference, x,
                                             &demand);
@@ -351,6 +377,8 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
         faults |= sdre_supervisor_check_limits(cfg, x, demand.x_d[SDRE_X_Y], &c->sup);
     }
     c->faults_latched |= faults;
+
+    demand.u_ff_V += c->command_offset_V; /* commissioning: 0 but in a command chirp */
 
     /* Law, while the latched faults allow a closed loop. */
     if (sdre_supervisor_action(cfg, c->faults_latched) < SDRE_ACTION_SAFE) {

@@ -44,14 +44,24 @@ static void shifted_reference(const sdre_setpoint *sp, double dt, sdre_flat_refe
     }
 }
 
-/* The model inverse along the reference shifted by dt; false when the inverse rejects it. */
+/* The model inverse along the reference shifted by dt; false when the inverse rejects it. The
+ * specimen force (F, dF/dt of the observer, or NULL) is carried to the shifted time as a ramp;
+ * its second and third derivatives are taken as 0: they reach u_ff only through the oil's
+ * compression and the orifice's pressure drop, about 1 mV for a 300 kN/m spring at 1 m/s^2
+ * (docs/tracking.md), and differentiating the estimate twice more would add its noise. */
 static bool inverse_at(const sdre_controller_config *cfg, const sdre_model_params *model,
-                       const sdre_setpoint *sp, double dt, sdre_inverse_output *out)
+                       const sdre_setpoint *sp, const double *force, double dt,
+                       sdre_inverse_output *out)
 {
     sdre_flat_reference ref;
+    double jet[4] = {0.0, 0.0, 0.0, 0.0};
     shifted_reference(sp, dt, &ref);
+    if (force != NULL) {
+        jet[0] = force[0] + force[1] * dt;
+        jet[1] = force[1];
+    }
     /* model and cfg->inverse were checked at init; the adapted flow gains stay positive */
-    return sdre_inverse_compute_trusted(model, &cfg->inverse, &ref, out) !=
+    return sdre_inverse_compute_trusted(model, &cfg->inverse, &ref, jet, out) !=
            SDRE_INVERSE_INVALID_INPUT;
 }
 
@@ -74,19 +84,19 @@ void sdre_demand_lags(const sdre_controller_config *cfg, double lag_s[SDRE_DEMAN
 static uint32_t tracking_demand(const sdre_controller_config *cfg,
                                 const sdre_model_params *model,
                                 const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
-                                sdre_demand *d)
+                                const double *force, sdre_demand *d)
 {
     sdre_flat_reference ref;
     sdre_inverse_output inv;
     double h;
-    if (!inverse_at(cfg, model, sp, cfg->feedforward_lead_s, &inv)) {
+    if (!inverse_at(cfg, model, sp, force, cfg->feedforward_lead_s, &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->u_ff_V = inv.command_V;
     shifted_reference(sp, -lag_s[SDRE_DEMAND_LAG_POSITION], &ref);
     d->x_d[SDRE_X_YDOT] = ref.y[1];
     d->x_d[SDRE_X_Y] = ref.y[0];
-    if (!inverse_at(cfg, model, sp, -lag_s[SDRE_DEMAND_LAG_SPOOL], &inv)) {
+    if (!inverse_at(cfg, model, sp, force, -lag_s[SDRE_DEMAND_LAG_SPOOL], &inv)) {
         return SDRE_FAULT_SETPOINT;
     }
     d->x_d[SDRE_X_VEDOT] = inv.state[SDRE_X_VEDOT];
@@ -101,6 +111,16 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
                                    const sdre_model_params *inverse_model,
                                    const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d)
+{
+    return sdre_demand_from_setpoint_loaded(cfg, inverse_model, lag_s, sp, NULL, x, d);
+}
+
+uint32_t sdre_demand_from_setpoint_loaded(const sdre_controller_config *cfg,
+                                          const sdre_model_params *inverse_model,
+                                          const double lag_s[SDRE_DEMAND_LAGS],
+                                          const sdre_setpoint *sp,
+                                          const double specimen_force[2],
+                                          const double x[SDRE_MODEL_N], sdre_demand *d)
 {
     (void)memset(d->x_d, 0, sizeof d->x_d);
     d->u_ff_V = 0.0;
@@ -123,7 +143,8 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
                             isfinite(sp->snap_m_s4) && isfinite(sp->crackle_m_s5))) {
             return SDRE_FAULT_SETPOINT;
         }
-        fault = tracking_demand(cfg, inverse_model, lag_s, sp != NULL ? sp : &hold, d);
+        fault = tracking_demand(cfg, inverse_model, lag_s, sp != NULL ? sp : &hold,
+                                specimen_force, d);
         if (fault != 0u || !(isfinite(d->u_ff_V))) {
             (void)memset(d->x_d, 0, sizeof d->x_d);
             d->x_d[SDRE_X_Y] = hold.position_m;

@@ -32,6 +32,21 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
                                    const double lag_s[SDRE_DEMAND_LAGS], const sdre_setpoint *sp,
                                    const double x[SDRE_MODEL_N], sdre_demand *d);
 
+/**
+ * @brief sdre_demand_from_setpoint() with a specimen on the rod: in the tracking mode the
+ *        inverse's load pressure includes the specimen force @p specimen_force = [F_s (N),
+ *        dF_s/dt (N/s)] (the force observer's estimate at the tick), carried as a ramp to the
+ *        time each entry of x_d is taken at. NULL, or the paper mode: no specimen term.
+ * @return as sdre_demand_from_setpoint(); SDRE_FAULT_SETPOINT also for a non-finite
+ *         @p specimen_force in the tracking mode.
+ */
+uint32_t sdre_demand_from_setpoint_loaded(const sdre_controller_config *cfg,
+                                          const sdre_model_params *inverse_model,
+                                          const double lag_s[SDRE_DEMAND_LAGS],
+                                          const sdre_setpoint *sp,
+                                          const double specimen_force[2],
+                                          const double x[SDRE_MODEL_N], sdre_demand *d);
+
 /** @brief The estimators' lags (s) the tracking demand compares with, once per configuration:
  *         the position and spool filters' 2 / w, the pressure recursion's (1 - alpha) / alpha
  *         ticks. */

@@ -111,3 +111,71 @@ void sdre_estimator_restart(sdre_estimator *est)
         est->primed = false;
     }
 }
+
+/* Error dynamics of the observer (friction left out): the characteristic polynomial is
+ * s^4 + (a + l0) s^3 + (a l0 + l1) s^2 - (l2/m) s - l3/m with a = sigma/m; matched to
+ * (s + w)^4. */
+void sdre_force_observer_init(sdre_force_observer *obs, const sdre_model_params *p,
+                              double bandwidth_hz, double stick_speed_m_s, double tick_s)
+{
+    double w, a;
+    if (obs == NULL || p == NULL) {
+        return;
+    }
+    w = 2.0 * SDRE_PI * bandwidth_hz;
+    a = p->viscous_friction_Ns_m / p->mass_kg;
+    obs->gain[0] = 4.0 * w - a;
+    obs->gain[1] = 6.0 * w * w - a * obs->gain[0];
+    obs->gain[2] = -4.0 * p->mass_kg * w * w * w;
+    obs->gain[3] = -p->mass_kg * w * w * w * w;
+    obs->mass_kg = p->mass_kg;
+    obs->viscous_Ns_m = p->viscous_friction_Ns_m;
+    obs->area_m2 = p->piston_area_m2;
+    obs->friction_N = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
+    obs->stick_speed_m_s = stick_speed_m_s;
+    obs->tick_s = tick_s;
+    obs->position_m = 0.0;
+    obs->velocity_m_s = 0.0;
+    obs->force_N = 0.0;
+    obs->force_rate_N_s = 0.0;
+    obs->primed = false;
+}
+
+void sdre_force_observer_update(sdre_force_observer *obs, double position_m,
+                                double load_pressure_Pa)
+{
+    double e, net, friction, accel, T;
+    if (obs == NULL) {
+        return;
+    }
+    if (!obs->primed) {
+        obs->position_m = position_m;
+        obs->velocity_m_s = 0.0;
+        obs->force_N = obs->area_m2 * load_pressure_Pa;
+        obs->force_rate_N_s = 0.0;
+        obs->primed = true;
+        return;
+    }
+    T = obs->tick_s;
+    e = position_m - obs->position_m;
+    net = obs->area_m2 * load_pressure_Pa - obs->viscous_Ns_m * obs->velocity_m_s - obs->force_N;
+    if (fabs(obs->velocity_m_s) >= obs->stick_speed_m_s) {
+        friction = obs->velocity_m_s > 0.0 ? obs->friction_N : -obs->friction_N;
+    } else {
+        /* stuck: friction holds the net force up to its level (Karnopp) */
+        friction = fmin(fmax(net, -obs->friction_N), obs->friction_N);
+    }
+    accel = (net - friction) / obs->mass_kg;
+    /* position to second order in the tick: exact for a constant acceleration */
+    obs->position_m += T * (obs->velocity_m_s + 0.5 * T * accel + obs->gain[0] * e);
+    obs->velocity_m_s += T * (accel + obs->gain[1] * e);
+    obs->force_N += T * (obs->force_rate_N_s + obs->gain[2] * e);
+    obs->force_rate_N_s += T * obs->gain[3] * e;
+}
+
+void sdre_force_observer_restart(sdre_force_observer *obs)
+{
+    if (obs != NULL) {
+        obs->primed = false;
+    }
+}

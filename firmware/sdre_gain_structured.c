@@ -9,6 +9,7 @@
 #include "sdre_complex_ops.h"
 #include "sdre_gain_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -46,6 +47,58 @@ void sdre_structured_quintic(const sdre_sdc *sdc, double q_over_r, double c[SDRE
     c[0] = -g * d * d;
 }
 
+/* Stable pole -sqrt(w), principal root, in *pole; false when it is not clearly left of the
+ * axis (Re <= SDRE_STABLE_MARGIN |s|, compared squared: |s|^2 = |w|). Two square roots and no
+ * hypot; hypot only where |w|^2 would overflow or lose digits to underflow. */
+static bool stable_pole(sdre_complex w, sdre_complex *pole)
+{
+    const double m2 = w.re * w.re + w.im * w.im;
+    const double m = (m2 < DBL_MAX && m2 > DBL_MIN) ? sdre_sqrt(m2) : hypot(w.re, w.im);
+    double re, im;
+    if (w.re >= 0.0) {
+        re = sdre_sqrt(0.5 * (m + w.re));
+        im = w.im / (2.0 * re);
+    } else {
+        const double t = sdre_sqrt(0.5 * (m - w.re));
+        re = fabs(w.im) / (2.0 * t);
+        im = w.im >= 0.0 ? t : -t;
+    }
+    pole->re = -re;
+    pole->im = -im;
+    return re > 0.0 && re * re > SDRE_STABLE_MARGIN * SDRE_STABLE_MARGIN * m;
+}
+
+/* The roots of the quintic, in place in ws->w_roots (a failed solve leaves a cold start
+ * behind, so the previous roots need no copy): a complete solve (ws->sweep_budget == 0), or at
+ * most ws->sweep_budget sweeps resumed from the iterates of the calls that ran out before. */
+static sdre_status quintic_roots(const double c[SDRE_MODEL_N + 1], sdre_structured_ws *ws)
+{
+    sdre_complex *roots = ws->w_roots;
+    unsigned sweeps = 0;
+    sdre_status st;
+    if (ws->sweep_budget > 0u) {
+        st = sdre_poly_roots(SDRE_MODEL_N, c, ws->warm || ws->carries > 0u, ws->sweep_budget,
+                             roots, &sweeps);
+        ws->sweeps = sweeps;
+        if (st == SDRE_NO_CONVERGENCE && ws->carries < SDRE_STRUCTURED_MAX_CARRIES) {
+            ++ws->carries; /* the iterates stay in ws->w_roots */
+            ws->warm = false;
+        } else {
+            ws->carries = 0u; /* solved, or long enough from this start to start cold again */
+        }
+        return st;
+    }
+    st = sdre_poly_roots(SDRE_MODEL_N, c, ws->warm, SDRE_STRUCTURED_MAX_SWEEPS, roots, &sweeps);
+    if (st == SDRE_NO_CONVERGENCE && ws->warm) {
+        unsigned cold = 0;
+        st = sdre_poly_roots(SDRE_MODEL_N, c, false, SDRE_STRUCTURED_MAX_SWEEPS, roots, &cold);
+        sweeps += cold;
+    }
+    ws->sweeps = sweeps;
+    ws->carries = 0u;
+    return st;
+}
+
 static bool sdc_finite(const sdre_sdc *s)
 {
     return isfinite(s->a11) && isfinite(s->a13) && isfinite(s->a15) && isfinite(s->a31) &&
@@ -56,13 +109,10 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
                                  double K[SDRE_MODEL_N])
 {
     double c[SDRE_MODEL_N + 1];
-    sdre_complex roots[SDRE_MODEL_N];
-    sdre_complex poles[SDRE_MODEL_N];
     sdre_complex alpha[SDRE_MODEL_N + 1]; /* monic, lowest first */
     double k[SDRE_MODEL_N];
     double e1, e0, f1, f0, a1, a2, a3, a4, d, m22, det, rhs1, rhs2, ky;
     double delta[SDRE_MODEL_N];
-    unsigned sweeps = 0;
     sdre_status st;
     size_t i, j;
 
@@ -84,27 +134,20 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
             return SDRE_NO_CONVERGENCE;
         }
     }
-    (void)memcpy(roots, ws->w_roots, sizeof roots);
-    st = sdre_poly_roots(SDRE_MODEL_N, c, ws->warm, SDRE_STRUCTURED_MAX_SWEEPS, roots, &sweeps);
-    if (st == SDRE_NO_CONVERGENCE && ws->warm) {
-        unsigned cold = 0;
-        st = sdre_poly_roots(SDRE_MODEL_N, c, false, SDRE_STRUCTURED_MAX_SWEEPS, roots, &cold);
-        sweeps += cold;
-    }
-    ws->sweeps = sweeps;
+    st = quintic_roots(c, ws);
     if (st != SDRE_OK) {
-        ws->warm = false;
+        if (ws->carries == 0u) {
+            ws->warm = false;
+        }
         return st == SDRE_INVALID_INPUT ? SDRE_NO_CONVERGENCE : st;
     }
 
     /* Stable eigenvalues of H: s = -sqrt(w), principal root; clearly left of the axis. */
     for (i = 0; i < SDRE_MODEL_N; ++i) {
-        sdre_complex t = cx_sqrt(roots[i]);
-        if (!(t.re > SDRE_STABLE_MARGIN * cx_abs(t))) {
+        if (!stable_pole(ws->w_roots[i], &ws->poles[i])) {
             ws->warm = false;
             return SDRE_NOT_STABILIZABLE;
         }
-        poles[i] = cx(-t.re, -t.im);
     }
 
     /* alpha(s) = prod (s - s_i); conjugate pairs make it real, the imaginary parts are rounding. */
@@ -115,9 +158,9 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
     for (i = 0; i < SDRE_MODEL_N; ++i) {
         /* multiply by (s - s_i): new[j] = old[j-1] - s_i old[j] (lowest first, degree i+1) */
         for (j = i + 1u; j > 0u; --j) {
-            alpha[j] = cx_sub(alpha[j - 1u], cx_mul(poles[i], alpha[j]));
+            alpha[j] = cx_sub(alpha[j - 1u], cx_mul(ws->poles[i], alpha[j]));
         }
-        alpha[0] = cx_sub(cx(0.0, 0.0), cx_mul(poles[i], alpha[0]));
+        alpha[0] = cx_sub(cx(0.0, 0.0), cx_mul(ws->poles[i], alpha[0]));
     }
 
     /* a(s) = s (s^2 + e1 s + e0)(s^2 + f1 s + f0) */
@@ -159,10 +202,14 @@ sdre_status sdre_gain_structured(const sdre_sdc *sdc, double q, double r, sdre_s
             return SDRE_NO_CONVERGENCE;
         }
     }
-    (void)memcpy(ws->w_roots, roots, sizeof roots);
-    (void)memcpy(ws->poles, poles, sizeof poles);
+    /* element by element: GCC would turn a copy loop into a memcpy call, about 100
+     * instructions on the 750 */
+    K[SDRE_X_YDOT] = k[SDRE_X_YDOT];
+    K[SDRE_X_Y] = k[SDRE_X_Y];
+    K[SDRE_X_PL] = k[SDRE_X_PL];
+    K[SDRE_X_VEDOT] = k[SDRE_X_VEDOT];
+    K[SDRE_X_VE] = k[SDRE_X_VE];
     ws->warm = true;
-    (void)memcpy(K, k, sizeof k);
     return SDRE_OK;
 }
 

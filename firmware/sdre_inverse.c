@@ -253,8 +253,8 @@ static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
 /* The inverse; with check false the model and the configuration are taken as valid (the
  * controller checked both once, at init: sdre_inverse_internal.h). */
 static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_inverse_config *cfg,
-                                   const sdre_flat_reference *ref, sdre_inverse_output *out,
-                                   bool check)
+                                   const sdre_flat_reference *ref, const double *specimen_N,
+                                   sdre_inverse_output *out, bool check)
 {
     sdre_inverse_config defaults;
     const double *y;
@@ -283,12 +283,19 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
             return SDRE_INVERSE_INVALID_INPUT;
         }
     }
+    for (k = 0; specimen_N != NULL && k < 4; ++k) {
+        if (!isfinite(specimen_N[k])) {
+            rest_output(p, params_ok, y[0], out);
+            return SDRE_INVERSE_INVALID_INPUT;
+        }
+    }
     if (!params_ok || (check && sdre_inverse_config_check(cfg) != SDRE_OK)) {
         rest_output(p, params_ok, y[0], out);
         return SDRE_INVERSE_INVALID_INPUT;
     }
 
-    /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s), to order 3 (uses y^(5)). */
+    /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s) + F, to order 3 (uses y^(5)); F the
+     * specimen's force jet, when given. */
     fs = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
     {
         /* z = y'/v_s with v_s = v_s0 sqrt(1 + (y''/a_s)^2): 1/v_s as a jet in y'' (uses y^(5)),
@@ -319,8 +326,9 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     }
     fric = jet_compose(f, z);
     for (k = 0; k < 4; ++k) {
+        const double load = specimen_N != NULL ? specimen_N[k] : 0.0;
         pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
-                       fs * fric.d[k]) /
+                       fs * fric.d[k] + load) /
                       p->piston_area_m2;
     }
     {
@@ -443,13 +451,23 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
                                          const sdre_flat_reference *ref,
                                          sdre_inverse_output *out)
 {
-    return inverse(p, cfg, ref, out, true);
+    return inverse(p, cfg, ref, NULL, out, true);
+}
+
+sdre_inverse_status sdre_inverse_compute_loaded(const sdre_model_params *p,
+                                                const sdre_inverse_config *cfg,
+                                                const sdre_flat_reference *ref,
+                                                const double specimen_force[4],
+                                                sdre_inverse_output *out)
+{
+    return inverse(p, cfg, ref, specimen_force, out, true);
 }
 
 sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
                                                  const sdre_inverse_config *cfg,
                                                  const sdre_flat_reference *ref,
+                                                 const double specimen_force[4],
                                                  sdre_inverse_output *out)
 {
-    return inverse(p, cfg, ref, out, false);
+    return inverse(p, cfg, ref, specimen_force, out, false);
 }

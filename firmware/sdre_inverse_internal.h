@@ -10,14 +10,16 @@ extern "C" {
 #endif
 
 /**
- * @brief sdre_inverse_compute() without the checks of @p p (sdre_model_params_check()) and @p cfg
- *        (sdre_inverse_config_check()), which the caller guarantees; @p cfg must not be NULL.
- * @return as sdre_inverse_compute() (a NULL @p out or @p ref, or a non-finite reference, is still
- *         SDRE_INVERSE_INVALID_INPUT).
+ * @brief sdre_inverse_compute_loaded() without the checks of @p p (sdre_model_params_check())
+ *        and @p cfg (sdre_inverse_config_check()), which the caller guarantees; @p cfg must not
+ *        be NULL.
+ * @return as sdre_inverse_compute_loaded() (a NULL @p out or @p ref, or a non-finite reference
+ *         or specimen force, is still SDRE_INVERSE_INVALID_INPUT).
  */
 sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
                                                  const sdre_inverse_config *cfg,
                                                  const sdre_flat_reference *ref,
+                                                 const double specimen_force[4],
                                                  sdre_inverse_output *out);
 
 #ifdef __cplusplus

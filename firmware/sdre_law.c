@@ -3,7 +3,6 @@
 #include "sdre_law.h"
 
 #include <math.h>
-#include <string.h>
 
 /* Optional dead-band inverse: the command that puts the spool at the band's edge in the
  * direction of u, scaled by the configured fraction and faded in over |u| < blend. */
@@ -30,19 +29,24 @@ uint32_t sdre_law_compute(const sdre_controller_config *cfg, const double x[SDRE
 {
     sdre_sdc sdc;
     double k_new[SDRE_MODEL_N];
+    const double *gain;
     double u;
     size_t i;
 
-    /* The model was validated at init: SDC entries and gain, without re-checking it each tick. */
+    /* The model was validated at init: SDC entries and gain, without re-checking it each tick.
+     * A tick runs at most SDRE_STRUCTURED_TICK_SWEEPS Aberth sweeps: an unfinished solve holds
+     * the gain and resumes on the next tick. */
+    ws->structured.sweep_budget = SDRE_STRUCTURED_TICK_SWEEPS;
     out->gain_status = sdre_model_sdc(&cfg->model, x, &sdc);
     if (out->gain_status == SDRE_OK) {
         out->gain_status = sdre_gain_sdc(&sdc, cfg->q, cfg->r, cfg->method, ws, k_new);
     }
-    (void)memcpy(out->gain, out->gain_status == SDRE_OK ? k_new : held_gain, sizeof out->gain);
+    gain = out->gain_status == SDRE_OK ? k_new : held_gain;
 
     u = demand->u_ff_V;
     for (i = 0; i < SDRE_MODEL_N; ++i) {
-        u -= out->gain[i] * (x[i] - demand->x_d[i]);
+        out->gain[i] = gain[i]; /* element copies: no memcpy call for 40 bytes */
+        u -= gain[i] * (x[i] - demand->x_d[i]);
     }
     out->saturated = false;
     if (!isfinite(u)) {

@@ -5,17 +5,28 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #define POLY_LOOSE_TOL 1e-4 /* relative correction after which one Newton step finishes a root */
 
 
-/* p(z) and p'(z) by Horner, plus the running-error bound sum |c_k| |z|^k for the stop rule. */
+/* An upper bound of |z| within 6 % without a square root: sqrt(a^2 + b^2) <= a + b/2 for
+ * a >= b >= 0, since (a + b/2)^2 - a^2 - b^2 = b (a - 3b/4) >= 0. */
+static double abs_upper(sdre_complex z)
+{
+    const double a = fabs(z.re), b = fabs(z.im);
+    return a >= b ? a + 0.5 * b : b + 0.5 * a;
+}
+
+/* p(z) and p'(z) by Horner, plus the running-error bound sum |c_k| |z|^k for the stop rule
+ * (with the upper bound of |z|: the rule accepts at most 1.06^deg times the rounding bound). */
 static void poly_eval(size_t deg, const double *c, sdre_complex z, sdre_complex *p,
                       sdre_complex *dp, double *bound)
 {
     sdre_complex v = cx(c[deg], 0.0);
     sdre_complex d = cx(0.0, 0.0);
-    const double az = sdre_sqrt(z.re * z.re + z.im * z.im);
+    const double az = abs_upper(z);
     double b = fabs(c[deg]);
     size_t k;
     k = deg;
@@ -38,21 +49,50 @@ static sdre_complex reciprocal(sdre_complex z)
     return cx(z.re * inv, -z.im * inv);
 }
 
+#define DOUBLE_EXPONENT_MASK 0x7FFu
+#define DOUBLE_EXPONENT_BIAS 1023
+#define DOUBLE_MANTISSA_MASK UINT64_C(0x000FFFFFFFFFFFFF)
+#define DOUBLE_HALF_BITS UINT64_C(0x3FE0000000000000) /* 0.5: the exponent of [0.5, 1) */
+
 /* log2 |x| to about 0.1 from the exponent and a linear mantissa: plenty for a start heuristic,
- * and an order of magnitude cheaper than log(). */
+ * and an order of magnitude cheaper than log(). Normal x from its bit pattern (frexp's m and e
+ * exactly, without the library call); subnormal x through frexp. */
 static double rough_log2(double x)
 {
+    uint64_t bits, field;
+    double m;
     int e;
-    const double m = frexp(fabs(x), &e); /* m in [0.5, 1) */
+    (void)memcpy(&bits, &x, sizeof bits);
+    field = (bits >> 52) & DOUBLE_EXPONENT_MASK;
+    e = (int)field;
+    if (e == 0) {
+        m = frexp(fabs(x), &e);
+    } else {
+        bits = (bits & DOUBLE_MANTISSA_MASK) | DOUBLE_HALF_BITS;
+        (void)memcpy(&m, &bits, sizeof m); /* m in [0.5, 1) */
+        e -= DOUBLE_EXPONENT_BIAS - 1;
+    }
     return (double)e - 2.0 + 2.0 * m;
 }
 
-/* 2^y to about 0.2 %: ldexp of a quadratic in the fraction. */
+/* 2^y to about 0.2 %: a quadratic in the fraction times 2^floor(y), the power built from its
+ * bit pattern where it is normal (ldexp's result exactly, without the library calls). */
 static double rough_exp2(double y)
 {
-    const double fl = floor(y);
-    const double f = y - fl;
-    return ldexp(1.0 + f * (0.6565 + 0.344 * f), (int)fl);
+    /* |y| stays below 2^11 (differences of the exponents of finite coefficients) */
+    const int n = (int)y - (((double)(int)y > y) ? 1 : 0); /* floor(y) */
+    const double f = y - (double)n;
+    const double v = 1.0 + f * (0.6565 + 0.344 * f);
+    uint64_t bits;
+    double power;
+    int biased;
+    if (n < 1 - DOUBLE_EXPONENT_BIAS || n > DOUBLE_EXPONENT_BIAS) {
+        return ldexp(v, n);
+    }
+    biased = n + DOUBLE_EXPONENT_BIAS;
+    bits = (uint64_t)(unsigned)biased << 52;
+    (void)memcpy(&power, &bits, sizeof power);
+    return v * power;
 }
 
 /* e^{i(0.7 + 2 pi k / 9)} and e^{2 pi i / count}: the start circles' phases, as constants so the
@@ -120,8 +160,9 @@ static void newton_polygon_start(size_t deg, const double *c, sdre_complex *root
 sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max_sweeps,
                             sdre_complex *roots, unsigned *iterations)
 {
-    bool done[SDRE_POLY_MAX_DEGREE];
-    bool polish[SDRE_POLY_MAX_DEGREE];
+    /* bit i: root i finished, and finished by the loose test (one Newton step to go); bit sets
+     * rather than arrays, which GCC would clear with memset calls */
+    unsigned done = 0u, polish = 0u;
     unsigned sweep;
     size_t k;
     bool start_warm = warm; /* cleared when a given root is not finite */
@@ -150,11 +191,6 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
     if (!start_warm) {
         newton_polygon_start(deg, c, roots);
     }
-    for (k = 0; k < deg; ++k) {
-        done[k] = false;
-        polish[k] = false;
-    }
-
     for (sweep = 1; sweep <= max_sweeps; ++sweep) {
         size_t pending = 0;
         size_t i;
@@ -162,14 +198,15 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
             sdre_complex p, dp, sum, corr;
             double bound, limit, size2, mag2;
             size_t j;
-            if (done[i]) {
+            const unsigned bit = 1u << (unsigned)i;
+            if ((done & bit) != 0u) {
                 continue;
             }
             poly_eval(deg, c, roots[i], &p, &dp, &bound);
             /* Backward-stable already: |p(z)| within the rounding error of its evaluation. */
             limit = 4.0 * DBL_EPSILON * bound;
             if (p.re * p.re + p.im * p.im <= limit * limit) {
-                done[i] = true;
+                done |= bit;
                 continue;
             }
             sum = cx(0.0, 0.0);
@@ -193,8 +230,8 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
             /* Aberth converges cubically: after a correction below 1e-4 the error is near
              * 1e-12, and one Newton step at the end takes it to rounding level. */
             if (size2 <= POLY_LOOSE_TOL * POLY_LOOSE_TOL * mag2) {
-                done[i] = true;
-                polish[i] = true;
+                done |= bit;
+                polish |= bit;
             } else {
                 ++pending;
             }
@@ -206,7 +243,7 @@ sdre_status sdre_poly_roots(size_t deg, const double *c, bool warm, unsigned max
             for (i = 0; i < deg; ++i) {
                 sdre_complex p, dp, step;
                 double bound;
-                if (!polish[i]) {
+                if ((polish & (1u << (unsigned)i)) == 0u) {
                     continue;
                 }
                 poly_eval(deg, c, roots[i], &p, &dp, &bound);

@@ -59,13 +59,24 @@ static bool copy_path(char *dst, const char *src)
         return SDRE_SIL_OPTION_BAD_VALUE;                \
     } while (0)
 
+/* The identification scenario's position weight: a quarter of the paper's q (half its position
+ * gain), so that a rig whose parameters are 30 % off the model stays well damped while the
+ * profile excites it (docs/identification.md). */
+#define SIL_IDENTIFICATION_Q 2.5e5
+
 static sdre_sil_option_status set_scenario(sdre_sil_options *o, const char *v, char *message,
                                            size_t message_len)
 {
-    (void)o;
-    if (strcmp(v, "paper-sine") != 0) {
-        REFUSE("unknown scenario '%s' (known: paper-sine)", v);
+    if (strcmp(v, "identification") == 0) {
+        o->sil.identification = true;
+        sdre_excitation_config_default(&o->sil.excitation);
+        o->sil.controller.q = SIL_IDENTIFICATION_Q;
+        return SDRE_SIL_OPTION_SET;
     }
+    if (strcmp(v, "paper-sine") != 0) {
+        REFUSE("unknown scenario '%s' (known: paper-sine, identification)", v);
+    }
+    o->sil.identification = false;
     return SDRE_SIL_OPTION_SET;
 }
 
@@ -107,6 +118,16 @@ static sdre_sil_option_status set_trajectory(sdre_sil_options *o, const char *v,
 {
     if (!copy_path(o->trajectory_path, v)) {
         REFUSE("trajectory path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_protocol(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    /* read and checked by sdre_sil_run(), which names the line and field of a bad file */
+    if (!copy_path(o->protocol_spec, v)) {
+        REFUSE("protocol longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
     }
     return SDRE_SIL_OPTION_SET;
 }
@@ -206,6 +227,40 @@ static sdre_sil_option_status set_model_param(sdre_sil_options *o, const char *v
     return set_param(&o->sil.controller.model, "model", v, message, message_len);
 }
 
+/* NAME=VALUE lines (sdre-identify's output; blank lines and '#' comments skipped) into the
+ * controller's model; the first bad line is named. */
+static sdre_sil_option_status set_model_params_file(sdre_sil_options *o, const char *v,
+                                                    char *message, size_t message_len)
+{
+    char line[256];
+    size_t lineno = 0u;
+    sdre_model_params model = o->sil.controller.model;
+    FILE *f = fopen(v, "r");
+    if (f == NULL) {
+        REFUSE("cannot open %s: %s", v, strerror(errno));
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *p = line;
+        size_t len;
+        ++lineno;
+        while (*p == ' ' || *p == '\t') ++p;
+        len = strlen(p);
+        while (len > 0u && (p[len - 1u] == '\n' || p[len - 1u] == '\r' || p[len - 1u] == ' ')) {
+            p[--len] = '\0';
+        }
+        if (*p == '\0' || *p == '#') {
+            continue;
+        }
+        if (sdre_cli_set_model_param(&model, p) != SDRE_CLI_PARAM_SET) {
+            fclose(f);
+            REFUSE("%s:%zu: bad model parameter '%s'", v, lineno, p);
+        }
+    }
+    fclose(f);
+    o->sil.controller.model = model;
+    return SDRE_SIL_OPTION_SET;
+}
+
 static sdre_sil_option_status set_plant_flow(sdre_sil_options *o, const char *v, char *message,
                                              size_t message_len)
 {
@@ -217,6 +272,34 @@ static sdre_sil_option_status set_plant_flow(sdre_sil_options *o, const char *v,
         REFUSE("bad plant flow '%s' (orifice|symmetric)", v);
     }
     return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_specimen(sdre_sil_options *o, const char *v, char *message,
+                                           size_t message_len)
+{
+    if (!sdre_sim_specimen_kind_parse(v, &o->sil.rig.plant.specimen.kind)) {
+        REFUSE("unknown specimen '%s' (lrb|fps|linear|none)", v);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_specimen_param(sdre_sil_options *o, const char *v,
+                                                 char *message, size_t message_len)
+{
+    const sdre_sim_specimen_kind kind = o->sil.rig.plant.specimen.kind;
+    switch (sdre_sim_specimen_set_param(&o->sil.rig.plant.specimen, v)) {
+    case SDRE_SIM_SPECIMEN_PARAM_SET:
+        return SDRE_SIL_OPTION_SET;
+    case SDRE_SIM_SPECIMEN_PARAM_UNKNOWN_NAME:
+        snprintf(message, message_len, "unknown specimen parameter '%s' (names: --help)", v);
+        return SDRE_SIL_OPTION_UNKNOWN_PARAMETER;
+    case SDRE_SIM_SPECIMEN_PARAM_WRONG_KIND:
+        REFUSE("specimen parameter '%s' is not one of --specimen %s (give --specimen first)", v,
+               sdre_sim_specimen_kind_name(kind));
+    case SDRE_SIM_SPECIMEN_PARAM_BAD_VALUE:
+    default:
+        REFUSE("bad specimen parameter value '%s' (ranges: --help)", v);
+    }
 }
 
 static sdre_sil_option_status set_substeps(sdre_sil_options *o, const char *v, char *message,
@@ -239,6 +322,19 @@ static sdre_sil_option_status set_noise(sdre_sil_options *o, const char *v, char
         o->sil.rig.noise = false;
     } else {
         REFUSE("--noise takes on or off");
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_force_observer(sdre_sil_options *o, const char *v,
+                                                 char *message, size_t message_len)
+{
+    if (strcmp(v, "on") == 0) {
+        o->sil.controller.force_observer = true;
+    } else if (strcmp(v, "off") == 0) {
+        o->sil.controller.force_observer = false;
+    } else {
+        REFUSE("--force-observer takes on or off");
     }
     return SDRE_SIL_OPTION_SET;
 }
@@ -268,6 +364,15 @@ static sdre_sil_option_status set_metrics(sdre_sil_options *o, const char *v, ch
 {
     if (!copy_path(o->metrics_path, v)) {
         REFUSE("metrics path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
+    }
+    return SDRE_SIL_OPTION_SET;
+}
+
+static sdre_sil_option_status set_cycles_csv(sdre_sil_options *o, const char *v, char *message,
+                                             size_t message_len)
+{
+    if (!copy_path(o->cycles_csv_path, v)) {
+        REFUSE("cycles CSV path longer than %u characters", SDRE_SIL_PATH_MAX - 1u);
     }
     return SDRE_SIL_OPTION_SET;
 }
@@ -426,8 +531,11 @@ static sdre_sil_option_status set_version(sdre_sil_options *o, const char *v, ch
 
 /* The table, in the order of the usage text. */
 static const sdre_sil_option option_table[] = {
-    {"scenario", SDRE_SIL_ARG_TEXT, "paper-sine", false,
-     "sine reference (default: 0.04 m, 1 Hz)", set_scenario},
+    {"scenario", SDRE_SIL_ARG_TEXT, "paper-sine|identification", false,
+     "sine reference (default: 0.04 m, 1 Hz); identification:\n"
+     "the commissioning profile (docs/identification.md)\n"
+     "at q = 2.5e5",
+     set_scenario},
     {"amplitude", SDRE_SIL_ARG_NUMBER, "M", false, "sine amplitude (m)", set_amplitude},
     {"frequency", SDRE_SIL_ARG_NUMBER, "HZ", false, "sine frequency (Hz)", set_frequency},
     {"duration", SDRE_SIL_ARG_NUMBER, "S", false,
@@ -439,6 +547,12 @@ static const sdre_sil_option option_table[] = {
      "smoother (five derivatives); metrics against the\n"
      "linear interpolation in both",
      set_trajectory},
+    {"protocol", SDRE_SIL_ARG_TEXT, "FILE|qualification:D=M,T=S[,N=C]", false,
+     "test protocol: a file of blocks (docs/protocols.md) or\n"
+     "the isolator qualification sequence (D in m, T_M in\n"
+     "s, N cycles at 0.75 D, default 10); the reference of\n"
+     "controller and metrics; default duration its end + 1 s",
+     set_protocol},
     {"trajectory-bandwidth", SDRE_SIL_ARG_NUMBER, "HZ", false,
      "tracking: the smoother's bandwidth (Hz, default " SIL_STRINGIFY(
          SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) ";\n"
@@ -464,11 +578,27 @@ static const sdre_sil_option option_table[] = {
      "plant parameter (repeatable)", set_plant_param},
     {"model-param", SDRE_SIL_ARG_NAME_VALUE, "NAME=VALUE", true,
      "controller model parameter (repeatable)", set_model_param},
+    {"model-params", SDRE_SIL_ARG_TEXT, "FILE", false,
+     "controller model parameters from NAME=VALUE lines\n"
+     "(sdre-identify's output; '#' comments)",
+     set_model_params_file},
     {"plant-flow", SDRE_SIL_ARG_TEXT, "orifice|symmetric", false,
      "load-flow law of the plant (default orifice)", set_plant_flow},
+    {"specimen", SDRE_SIL_ARG_TEXT, "lrb|fps|linear|none", false,
+     "an isolator: a force the model does not\n"
+     "know (lead-rubber bearing, friction pendulum,\n"
+     "spring-damper; default none)",
+     set_specimen},
+    {"specimen-param", SDRE_SIL_ARG_NAME_VALUE, "NAME=VALUE", true,
+     "parameter of the --specimen given before it\n(repeatable; names and ranges below)",
+     set_specimen_param},
     {"substeps", SDRE_SIL_ARG_COUNT, "N", false, "RK4 sub-steps per 1 ms tick (default 10)",
      set_substeps},
     {"noise", SDRE_SIL_ARG_ON_OFF, "on|off", false, "sensor noise (default on)", set_noise},
+    {"force-observer", SDRE_SIL_ARG_ON_OFF, "on|off", false,
+     "tracking: the specimen force estimated from the\n"
+     "pressures enters the inverse (default on)",
+     set_force_observer},
     {"seed", SDRE_SIL_ARG_COUNT, "N", false, "noise seed (default 1)", set_seed},
     {"log", SDRE_SIL_ARG_TEXT, "FILE.csv", false,
      "every tick: reference, measured, estimated and true\n"
@@ -478,6 +608,11 @@ static const sdre_sil_option option_table[] = {
      "metrics over the window after the first period\n"
      "(after the first second for a trajectory file)",
      set_metrics},
+    {"cycles-csv", SDRE_SIL_ARG_TEXT, "FILE.csv", false,
+     "a protocol's full cycles, one row each: k_eff, energy,\n"
+     "xi_eq, strength from the measured and the true force\n"
+     "(docs/isolator-tests.md; also the metrics' cycles)",
+     set_cycles_csv},
     {"fault", SDRE_SIL_ARG_TEXT, "CH:KIND:START[:END[:VALUE]]", true,
      "inject a fault (repeatable); CH: position,\n"
      "pressure_a, pressure_b, spool (sensors), read, write\n"
@@ -598,6 +733,33 @@ sdre_sil_option_status sdre_sil_options_parse_args(sdre_sil_options *o, int argc
     return SDRE_SIL_OPTION_SET;
 }
 
+/* The names of --specimen-param by kind (from sdre_sim_specimen.c's table), their units and
+ * ranges. */
+static void sdre_sil_specimen_usage(FILE *f)
+{
+    static const sdre_sim_specimen_kind kinds[] = {
+        SDRE_SIM_SPECIMEN_LINEAR, SDRE_SIM_SPECIMEN_LRB, SDRE_SIM_SPECIMEN_FPS};
+    size_t i, k;
+    fputs("\n  NAME of --specimen-param (host_sim/sdre_sim_specimen.h), by --specimen:", f);
+    for (i = 0; i < sizeof(kinds) / sizeof(kinds[0]); ++i) {
+        fprintf(f, "\n    %s:", sdre_sim_specimen_kind_name(kinds[i]));
+        for (k = 0; k < sdre_sim_specimen_param_count(); ++k) {
+            if (sdre_sim_specimen_param_kind(k) == kinds[i]) {
+                fprintf(f, " %s", sdre_sim_specimen_param_name(k));
+            }
+        }
+    }
+    fputs("\n    linear: F_s = k y + c ydot; k (N/m) >= 0, c (N s/m) >= 0\n"
+          "    lrb: F_s = alpha k0 y + (1 - alpha) F_y z, k0 = F_y/u_y,\n"
+          "      zdot = ydot/u_y (A - |z|^eta (gamma + beta sgn(z ydot))); F_y (N) > 0,\n"
+          "      0 <= alpha <= 1, u_y (m) > 0, k0 (N/m) sets u_y = F_y/k0, A > 0,\n"
+          "      beta >= gamma, beta + gamma > 0, 0.5 <= eta <= 100\n"
+          "    fps: F_s = (W/R) y + mu(|ydot|) W z, mu(v) = mu_fast - (mu_fast - mu_slow)\n"
+          "      exp(-a v), z: tanh-like onset over u_slide; W (N) > 0, R (m) > 0,\n"
+          "      0 <= mu_slow <= mu_fast <= 1, a (s/m) >= 0, u_slide (m) > 0",
+          f);
+}
+
 void sdre_sil_options_usage(FILE *f)
 {
     /* "  --name METAVAR" padded to this column, then the help; continuation lines align. */
@@ -636,5 +798,6 @@ void sdre_sil_options_usage(FILE *f)
         fprintf(f, " %s", name);
         col += 1u + strlen(name);
     }
+    sdre_sil_specimen_usage(f);
     fputs("\nexit status: 0 completed, 1 file or set-up error, 2 usage error, 3 non-finite\n", f);
 }

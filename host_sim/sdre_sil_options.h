@@ -42,11 +42,21 @@ typedef struct sdre_sil_options {
     double trajectory_bandwidth_hz;            /**< tracking mode: bandwidth of the trajectory
                                                     file's smoother (Hz, > 0; default
                                                     SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) */
+    char protocol_spec[SDRE_SIL_PATH_MAX];     /**< --protocol: a protocol file or
+                                                    "qualification:D=..,T=..[,N=..]"
+                                                    (sdre_sim_protocol_io.h), "" for none */
     char log_path[SDRE_SIL_PATH_MAX];          /**< per-tick CSV, "" for none */
     char metrics_path[SDRE_SIL_PATH_MAX];      /**< metrics JSON, "" for none */
+    char cycles_csv_path[SDRE_SIL_PATH_MAX];   /**< per-cycle results CSV
+                                                    (sdre_sim_cycles.h), "" for none */
     bool quiet;                                /**< no table */
     bool help;                                 /**< --help was given: print the usage, run nothing */
     bool version;                              /**< --version was given: print it, run nothing */
+    /** Not an option: a caller's drive table (sdre-twr), caller-owned, NULL by default. When
+     *  set, the controller follows it (tracking mode: through the smoother of
+     *  trajectory_bandwidth_hz, so it must be uniformly sampled) and the metrics compare with
+     *  the options' reference, which still sets the duration and the metrics window. */
+    const sdre_sim_trajectory *drive;
 } sdre_sil_options;
 
 /** What an option's argument is. */
@@ -57,7 +67,8 @@ typedef enum sdre_sil_arg_kind {
     SDRE_SIL_ARG_COUNT = 3,      /**< a non-negative integer (decimal, 0x hex or 0 octal) */
     SDRE_SIL_ARG_ON_OFF = 4,     /**< on or off */
     SDRE_SIL_ARG_TEXT = 5,       /**< a word, a path or a structured text such as CH:KIND:START */
-    SDRE_SIL_ARG_NAME_VALUE = 6  /**< NAME=VALUE, NAME one of sdre_model_param_name() */
+    SDRE_SIL_ARG_NAME_VALUE = 6  /**< NAME=VALUE, NAME one of sdre_model_param_name() (or, for
+                                      --specimen-param, of sdre_sim_specimen_param_name()) */
 } sdre_sil_arg_kind;
 
 /** Outcome of setting an option. */
@@ -68,7 +79,7 @@ typedef enum sdre_sil_option_status {
     SDRE_SIL_OPTION_TAKES_NO_VALUE = 3,    /**< a flag or action got a value */
     SDRE_SIL_OPTION_BAD_VALUE = 4,         /**< the value was refused; the message says why */
     SDRE_SIL_OPTION_UNKNOWN_PARAMETER = 5  /**< NAME=VALUE with a NAME that is no model
-                                                parameter */
+                                                (or specimen) parameter */
 } sdre_sil_option_status;
 
 /** One row of the table. */

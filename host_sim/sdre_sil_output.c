@@ -38,7 +38,9 @@ void sdre_sil_log_header(FILE *f)
           "ydot_est_m_s,y_est_m,pl_est_Pa,vedot_est_V_s,ve_est_V,"
           "ydot_true_m_s,y_true_m,pl_true_Pa,vedot_true_V_s,ve_true_V,"
           "u_unlimited_V,u_V,valve_in_V,"
-          "k_ydot,k_y,k_pl,k_vedot,k_ve,gain_status,outcome,faults\n",
+          "k_ydot,k_y,k_pl,k_vedot,k_ve,gain_status,outcome,faults,"
+          "specimen_force_N,specimen_force_estimate_N,"
+          "protocol_block,protocol_cycle,protocol_full_cycle\n",
           f);
 }
 
@@ -194,6 +196,24 @@ void sdre_sil_log_tick(void *user, const sdre_sim_tick *tk)
     p += strlen(outcome);
     *p++ = ',';
     p = put_uint(p, (unsigned long long)r->faults);
+    *p++ = ',';
+    p = put_double(p, tk->specimen_force_N);
+    *p++ = ',';
+    p = put_double(p, r->specimen_force_estimate_N);
+    /* block and cycle: -1 outside; full cycle 0 or 1 */
+    {
+        const int32_t where[2] = {tk->protocol_block, tk->protocol_cycle};
+        for (i = 0; i < 2u; ++i) {
+            *p++ = ',';
+            if (where[i] < 0) {
+                *p++ = '-';
+            }
+            p = put_uint(p, (unsigned long long)(where[i] < 0 ? -(long long)where[i]
+                                                              : (long long)where[i]));
+        }
+        *p++ = ',';
+        *p++ = tk->protocol_full_cycle ? '1' : '0';
+    }
     *p++ = '\n';
     if (fwrite(line, 1, (size_t)(p - line), sink->f) != (size_t)(p - line)) {
         sink->write_error = true;
@@ -248,7 +268,9 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     const sdre_sim_metrics *m = &r->metrics;
     const bool sine = !cfg->reference.use_trajectory;
     size_t n = 0;
-    list[n++] = text("scenario", sine ? "paper-sine" : "trajectory");
+    list[n++] = text("scenario", cfg->identification ? "identification"
+                                 : sine                ? "paper-sine"
+                                                       : "trajectory");
     list[n++] = text("controller", controller_name(cfg->controller.mode));
     list[n++] = number("amplitude_m", sine ? cfg->reference.sine.amplitude_m : (double)NAN);
     list[n++] = number("frequency_hz", sine ? cfg->reference.sine.frequency_hz : (double)NAN);
@@ -302,13 +324,14 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     list[n] = number("speed_up_without_log", r->speed_up_without_log);
 }
 
-void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t count_)
+void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t count_,
+                                 const sdre_sim_cycles *cycles)
 {
     size_t i;
     fputs("{\n", f);
     for (i = 0; i < count_; ++i) {
         const sdre_sil_metric *m = &list[i];
-        const char *sep = i + 1u < count_ ? "," : "";
+        const char *sep = i + 1u < count_ || cycles != NULL ? "," : "";
         switch (m->kind) {
         case SDRE_SIL_VALUE_NUMBER:
             if (isfinite(m->number)) {
@@ -337,6 +360,10 @@ void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t co
             fprintf(f, "  \"%s\": \"%s\"%s\n", m->key, m->text, sep);
             break;
         }
+    }
+    if (cycles != NULL) {
+        sdre_sim_cycles_write_json(f, cycles);
+        fputs("\n", f);
     }
     fputs("}\n", f);
 }
@@ -367,7 +394,13 @@ void sdre_sil_table_print(const sdre_sil_options *o, const sdre_sil_result *r,
 {
     const sdre_sim_sil_config *cfg = &r->config;
     const sdre_sim_metrics *m = &r->metrics;
-    if (cfg->reference.use_trajectory) {
+    if (cfg->identification) {
+        static const char *const phases[] = {"not started", "running", "done", "aborted"};
+        emit(print, user, "sdre-sil: identification profile, %u segments, %s (segment %u), %.3g s",
+             (unsigned)cfg->excitation.segment_count,
+             phases[(unsigned)r->excitation.phase & 3u], (unsigned)r->excitation.segment,
+             cfg->duration_s);
+    } else if (cfg->reference.use_trajectory) {
         emit(print, user, "sdre-sil: trajectory %s (%zu samples), %.3g s", o->trajectory_path,
              r->trajectory_samples, cfg->duration_s);
     } else {

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include "sdre_sil_options.h"
 #include "sdre_sil_run.h"
+#include "sdre_sim_cycles.h"
 #include "sdre_sim_sil.h"
 
 #ifdef __cplusplus
@@ -65,8 +66,10 @@ typedef struct sdre_sil_metric {
  *         run), the fault campaign's results and the timing. */
 void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_SIL_METRIC_COUNT]);
 
-/** @brief @p list as a JSON object to @p f (non-finite numbers as null). */
-void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t count);
+/** @brief @p list as a JSON object to @p f (non-finite numbers as null), then, unless @p cycles
+ *         is NULL, its members "cycles" and "blocks" (sdre_sim_cycles_write_json()). */
+void sdre_sil_metrics_write_json(FILE *f, const sdre_sil_metric *list, size_t count,
+                                 const sdre_sim_cycles *cycles);
 
 /** @brief The table of the run (settings, the paper's metrics beside this run's, timing) to
  *         @p print, one or more lines per call. */

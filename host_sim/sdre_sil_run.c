@@ -10,6 +10,11 @@
 
 #include "sdre.h"
 #include "sdre_sil_output.h"
+#include "sdre_sim_protocol_io.h"
+
+/* Rest after a protocol's end when no --duration is given (s): the last motion settles. */
+#define SIL_PROTOCOL_SETTLE_S 1.0
+#include "sdre_sim_cycles.h"
 
 /* Trajectory CSV: header line, then time_s,position_m rows. Returns false and a message on
  * error; on success the caller frees *t_out and *y_out. */
@@ -110,12 +115,27 @@ typedef struct tick_fanout {
     unsigned long long ticks;       /* ticks seen */
     unsigned long long third_tick;  /* sample the resident set here (0: never) */
     long max_rss_third_kib;
+    sdre_sim_cycles *cycles;        /* a protocol's cycle analysis (NULL: none) */
 } tick_fanout;
 
 static long max_rss_kib(void)
 {
     struct rusage usage;
     return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0L;
+}
+
+/* What the cycle analysis takes from a tick: the measured position and the controller's
+ * specimen-force estimate, the plant's position and the specimen's true force. */
+static void cycle_sample(const sdre_sim_tick *tick, sdre_sim_cycle_sample *s)
+{
+    s->time_s = tick->time_s;
+    s->block = tick->protocol_block;
+    s->cycle = tick->protocol_cycle;
+    s->full_cycle = tick->protocol_full_cycle;
+    s->position_m = tick->report->position_m;
+    s->force_N = tick->report->specimen_force_estimate_N;
+    s->true_position_m = tick->true_state[SDRE_X_Y];
+    s->true_force_N = tick->specimen_force_N;
 }
 
 static void fan_out(void *user, const sdre_sim_tick *tick)
@@ -129,6 +149,11 @@ static void fan_out(void *user, const sdre_sim_tick *tick)
     }
     if (fo->hooks != NULL && fo->hooks->on_tick != NULL) {
         fo->hooks->on_tick(fo->hooks->tick_user, tick);
+    }
+    if (fo->cycles != NULL) {
+        sdre_sim_cycle_sample sample;
+        cycle_sample(tick, &sample);
+        (void)sdre_sim_cycles_add(fo->cycles, &sample); /* out of memory: reported at the end */
     }
 }
 
@@ -169,12 +194,70 @@ static sdre_sil_run_status smooth_trajectory(const sdre_sil_options *o, sdre_sim
     return SDRE_SIL_RUN_COMPLETED;
 }
 
+/* A caller's drive table (o->drive): the controller follows it, the metrics compare with the
+ * options' reference, moved to *target. SETUP_FAILED when the tracking mode's smoother refuses
+ * the table. */
+static sdre_sil_run_status set_up_drive(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
+                                        sdre_sim_reference *target, char *message,
+                                        size_t message_len)
+{
+    *target = cfg->reference;
+    memset(&cfg->reference, 0, sizeof cfg->reference);
+    cfg->reference.use_trajectory = true;
+    cfg->reference.trajectory = *o->drive;
+    cfg->reference.metrics_target = target;
+    if (cfg->controller.mode == SDRE_MODE_TRACKING &&
+        sdre_sim_reference_smooth(&cfg->reference, o->trajectory_bandwidth_hz) != SDRE_OK) {
+        snprintf(message, message_len,
+                 "the drive table (%zu samples) is not uniformly sampled or its sample period "
+                 "does not support the smoother's %g Hz",
+                 o->drive->count, o->trajectory_bandwidth_hz);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
+/* A test protocol (--protocol) read into *storage from the rig's start position, inside the
+ * stroke; the run lasts the protocol and SIL_PROTOCOL_SETTLE_S more unless --duration says
+ * otherwise, the metrics cover all of it (the protocol starts at rest). BAD_OPTIONS with the
+ * parser's message (file, line, field) otherwise. */
+static sdre_sil_run_status set_up_protocol(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
+                                           sdre_protocol *storage, char *message,
+                                           size_t message_len)
+{
+    const double stroke = cfg->rig.plant.stroke_limit_m;
+    if (o->trajectory_path[0] != '\0') {
+        snprintf(message, message_len, "give --protocol or --trajectory, not both");
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    if (!sdre_sim_protocol_from_spec(o->protocol_spec, cfg->rig.initial_position_m, storage,
+                                     message, message_len)) {
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    if (storage->min_position_m < -stroke || storage->max_position_m > stroke) {
+        snprintf(message, message_len,
+                 "%s: the protocol reaches %g..%g m, beyond the stroke +/-%g m", o->protocol_spec,
+                 storage->min_position_m, storage->max_position_m, stroke);
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    cfg->reference.protocol = storage;
+    cfg->duration_s = isfinite(o->duration_s)
+                          ? o->duration_s
+                          : storage->start_s[storage->count] + SIL_PROTOCOL_SETTLE_S;
+    cfg->metrics_start_s = 0.0;
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
 /* Reference, duration and metrics window of the run; BAD_OPTIONS with a message otherwise
  * (SETUP_FAILED for a file the tracking mode's smoother cannot take). */
 static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
                                             double **traj_t, double **traj_y, size_t *traj_n,
-                                            char *message, size_t message_len)
+                                            sdre_protocol *protocol, char *message,
+                                            size_t message_len)
 {
+    if (o->protocol_spec[0] != '\0') {
+        return set_up_protocol(o, cfg, protocol, message, message_len);
+    }
     if (o->trajectory_path[0] != '\0') {
         if (!load_trajectory(o->trajectory_path, traj_t, traj_y, traj_n,
                              cfg->rig.plant.stroke_limit_m, message, message_len)) {
@@ -192,6 +275,18 @@ static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_
         }
         if (cfg->controller.mode == SDRE_MODE_TRACKING) {
             return smooth_trajectory(o, cfg, message, message_len);
+        }
+        return SDRE_SIL_RUN_COMPLETED;
+    }
+    if (cfg->identification) {
+        /* the profile and half a second of rest after it; metrics after the start-up hold */
+        cfg->duration_s = isfinite(o->duration_s) ? o->duration_s
+                                                  : sdre_excitation_end_s(&cfg->excitation) + 0.5;
+        cfg->metrics_start_s = cfg->excitation.start_s;
+        if (!(cfg->duration_s > cfg->metrics_start_s + 0.01)) {
+            snprintf(message, message_len, "--duration %g s ends before the profile starts (%g s)",
+                     cfg->duration_s, cfg->metrics_start_s);
+            return SDRE_SIL_RUN_BAD_OPTIONS;
         }
         return SDRE_SIL_RUN_COMPLETED;
     }
@@ -214,7 +309,8 @@ static sdre_sil_run_status set_up_reference(const sdre_sil_options *o, sdre_sim_
 }
 
 static sdre_sil_run_status write_metrics(const char *path, const sdre_sil_result *result,
-                                         char *message, size_t message_len)
+                                         const sdre_sim_cycles *cycles, char *message,
+                                         size_t message_len)
 {
     sdre_sil_metric list[SDRE_SIL_METRIC_COUNT];
     FILE *f = fopen(path, "w");
@@ -223,9 +319,44 @@ static sdre_sil_run_status write_metrics(const char *path, const sdre_sil_result
         return SDRE_SIL_RUN_SETUP_FAILED;
     }
     sdre_sil_metrics_list(result, list);
-    sdre_sil_metrics_write_json(f, list, SDRE_SIL_METRIC_COUNT);
+    sdre_sil_metrics_write_json(f, list, SDRE_SIL_METRIC_COUNT, cycles);
     if (fclose(f) != 0) {
         snprintf(message, message_len, "write error on %s", path);
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
+/* The metrics JSON (with the cycles) and the cycles CSV that the options ask for. */
+static sdre_sil_run_status write_cycle_files(const sdre_sil_options *o,
+                                             const sdre_sil_result *result,
+                                             const sdre_sim_cycles *cycles, char *message,
+                                             size_t message_len)
+{
+    FILE *f;
+    if (cycles->out_of_memory) {
+        snprintf(message, message_len, "out of memory in the cycle analysis");
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    if (o->metrics_path[0] != '\0') {
+        const sdre_sil_run_status status =
+            write_metrics(o->metrics_path, result, cycles, message, message_len);
+        if (status != SDRE_SIL_RUN_COMPLETED) {
+            return status;
+        }
+    }
+    if (o->cycles_csv_path[0] == '\0') {
+        return SDRE_SIL_RUN_COMPLETED;
+    }
+    f = fopen(o->cycles_csv_path, "w");
+    if (f == NULL) {
+        snprintf(message, message_len, "cannot write %s: %s", o->cycles_csv_path,
+                 strerror(errno));
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    sdre_sim_cycles_write_csv(f, cycles);
+    if (fclose(f) != 0) {
+        snprintf(message, message_len, "write error on %s", o->cycles_csv_path);
         return SDRE_SIL_RUN_SETUP_FAILED;
     }
     return SDRE_SIL_RUN_COMPLETED;
@@ -241,13 +372,18 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     double *traj_t = NULL, *traj_y = NULL;
     size_t traj_n = 0;
     sdre_sil_run_status status;
+    sdre_sim_reference drive_target; /* o->drive: the options' reference, the metrics' target */
     double t0, wall;
+    const bool want_cycles = o->metrics_path[0] != '\0' || o->cycles_csv_path[0] != '\0';
     const bool observed = o->log_path[0] != '\0' || (hooks != NULL && hooks->on_tick != NULL) ||
-                          o->sil.fault_campaign;
+                          o->sil.fault_campaign || want_cycles;
+    sdre_sim_cycles cycles;
     uint32_t bits;
     size_t i;
 
     memset(result, 0, sizeof(*result));
+    memset(&drive_target, 0, sizeof drive_target);
+    sdre_sim_cycles_init(&cycles, SDRE_SIM_CYCLES_EXTREME_FRACTION); /* allocates nothing yet */
     *cfg = o->sil;
     if (sdre_model_params_check(&cfg->rig.plant.model) != SDRE_OK) {
         snprintf(message, message_len, "plant parameters not physical");
@@ -257,8 +393,28 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
         snprintf(message, message_len, "model parameters not physical");
         return SDRE_SIL_RUN_BAD_OPTIONS;
     }
+    {
+        /* the supervisor's load-pressure limit is a fraction of the supply
+         * (sdre_controller_config_default()): it follows --model-param Ps (a 21 MPa rig) */
+        sdre_controller_config defaults;
+        sdre_controller_config_default(&defaults);
+        cfg->controller.load_pressure_limit_Pa *=
+            cfg->controller.model.supply_pressure_Pa / defaults.model.supply_pressure_Pa;
+    }
+    if (!sdre_sim_specimen_check(&cfg->rig.plant.specimen)) {
+        snprintf(message, message_len, "--specimen %s: parameters not usable (ranges: --help)",
+                 sdre_sim_specimen_kind_name(cfg->rig.plant.specimen.kind));
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
     cfg->rig.tick_s = cfg->controller.tick_s;
-    status = set_up_reference(o, cfg, &traj_t, &traj_y, &traj_n, message, message_len);
+    status = set_up_reference(o, cfg, &traj_t, &traj_y, &traj_n, &result->protocol, message,
+                              message_len);
+    if (status == SDRE_SIL_RUN_COMPLETED && o->drive != NULL) {
+        status = set_up_drive(o, cfg, &drive_target, message, message_len);
+        if (status != SDRE_SIL_RUN_COMPLETED) {
+            cfg->reference = drive_target;
+        }
+    }
     if (status != SDRE_SIL_RUN_COMPLETED) {
         free(traj_t);
         free(traj_y);
@@ -294,6 +450,7 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
         o->sil.fault_campaign ? (unsigned long long)floor(cfg->duration_s / cfg->rig.tick_s / 3.0)
                               : 0u;
     fanout.max_rss_third_kib = 0;
+    fanout.cycles = want_cycles ? &cycles : NULL;
 
     t0 = sdre_sil_now_s();
     result->outcome = sdre_sim_sil_run(cfg, work, observed ? fan_out : NULL, &fanout,
@@ -304,6 +461,7 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     wall = sdre_sil_now_s() - t0;
     result->controller_init_status = work->init_status;
     result->campaign = work->campaign;
+    result->excitation = work->excitation;
     free(work);
     if (o->sil.fault_campaign) {
         result->max_rss_third_kib = fanout.max_rss_third_kib;
@@ -323,6 +481,9 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
             strcat(result->fault_names_text, name);
         }
     }
+    if (o->drive != NULL) {
+        cfg->reference = drive_target; /* the config as the options describe it */
+    }
     free(traj_t);
     free(traj_y);
     cfg->reference.trajectory.time_s = NULL;
@@ -336,16 +497,17 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
                                        ? result->metrics.sim_seconds / (wall - log.seconds)
                                        : (double)INFINITY;
 
+    sdre_sim_cycles_finish(&cycles);
     if (result->outcome == SDRE_SIM_SIL_BAD_CONFIG) {
+        sdre_sim_cycles_free(&cycles);
         snprintf(message, message_len, "configuration refused (controller init: %s)",
                  sdre_status_name(result->controller_init_status));
         return SDRE_SIL_RUN_SETUP_FAILED;
     }
-    if (o->metrics_path[0] != '\0') {
-        status = write_metrics(o->metrics_path, result, message, message_len);
-        if (status != SDRE_SIL_RUN_COMPLETED) {
-            return status;
-        }
+    status = write_cycle_files(o, result, &cycles, message, message_len);
+    sdre_sim_cycles_free(&cycles);
+    if (status != SDRE_SIL_RUN_COMPLETED) {
+        return status;
     }
     if (!o->quiet && hooks != NULL && hooks->print != NULL) {
         sdre_sil_table_print(o, result, hooks->print, hooks->print_user);
@@ -357,6 +519,17 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     if (result->outcome == SDRE_SIM_SIL_NONFINITE) {
         snprintf(message, message_len, "plant or controller went non-finite");
         return SDRE_SIL_RUN_NONFINITE;
+    }
+    if (cfg->identification && result->excitation.phase == SDRE_EXCITATION_ABORTED) {
+        const uint32_t why = result->excitation.abort_reason;
+        snprintf(message, message_len,
+                 "identification profile aborted in segment %u at a limit:%s%s%s%s",
+                 (unsigned)result->excitation.segment,
+                 (why & SDRE_EXCITATION_LIMIT_EXCURSION) != 0u ? " excursion" : "",
+                 (why & SDRE_EXCITATION_LIMIT_SPEED) != 0u ? " speed" : "",
+                 (why & SDRE_EXCITATION_LIMIT_PRESSURE) != 0u ? " load pressure" : "",
+                 (why & SDRE_EXCITATION_CONTROLLER_FAULT) != 0u ? " controller fault" : "");
+        return SDRE_SIL_RUN_SETUP_FAILED;
     }
     return SDRE_SIL_RUN_COMPLETED;
 }

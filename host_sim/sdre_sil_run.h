@@ -23,7 +23,8 @@ typedef enum sdre_sil_run_status {
                                         its configuration, or (tracking mode) the trajectory
                                         file is not uniformly sampled or the smoother's
                                         bandwidth is outside the range its sample period
-                                        allows */
+                                        allows; or the identification profile was aborted
+                                        by a limit or a fault (files and table written) */
     SDRE_SIL_RUN_BAD_OPTIONS = 2,  /**< the options make no run: parameters not physical, an
                                         amplitude beyond the stroke, an unreadable trajectory
                                         file, no metrics window */
@@ -62,11 +63,16 @@ typedef struct sdre_sil_result {
     long max_rss_third_kib;         /**< the process's peak resident set (getrusage ru_maxrss,
                                          KiB) after a third of the ticks; 0 when not sampled */
     long max_rss_end_kib;           /**< the same at the end of the run */
+    sdre_excitation excitation;     /**< --scenario identification: the profile's state at the
+                                         end (phase, segment, abort reason) */
+    sdre_protocol protocol;         /**< --protocol: the protocol config.reference.protocol
+                                         points to (ready false: none) */
 } sdre_sil_result;
 
 /**
- * @brief Run @p o: check it, load a trajectory file, open the log, run, write the metrics JSON,
- *        print the table through hooks->print unless o->quiet.
+ * @brief Run @p o: check it, load a trajectory file, open the log, run, write the metrics JSON
+ *        (with a protocol's cycles, sdre_sim_cycles.h) and the cycles CSV, print the table
+ *        through hooks->print unless o->quiet.
  * @param hooks may be NULL (no observer, no table).
  * @param[out] result filled as far as the run got (zeroed before anything else).
  * @param[out] message on every status but COMPLETED, why (no trailing newline), at most

@@ -4,7 +4,7 @@
  *
  * State x = [ydot (m/s), y (m), P_L (Pa), vedot (V/s), ve (V)], the controller's order.
  *
- *   m yddot + sigma ydot + F_f = A_p P_L                                  (7)
+ *   m yddot + sigma ydot + F_f + F_s = A_p P_L                            (7)
  *   V_0/(2 beta) P_L' = -A_p ydot + Q_L                                    (9)
  *   Q_L = Psi(ve) ve sqrt(max(P_s - sgn(ve) P_L, 0))  (orifice form, default)
  *       = Psi(ve) ve sqrt(max(P_s - |P_L|, 0))        (eq. 10 as printed, on request)
@@ -30,6 +30,12 @@
  * position to the stop, zeroes the velocity and sticks the mass there; it leaves the stop only
  * when the net force pulls it away by more than the break-away force.
  *
+ * Specimen (sdre_sim_specimen.h): F_s, the force of a mounted isolator on the rod, enters (7)
+ * (F_s = 0 without one). Its hysteretic variable z is a sixth state, integrated with the same
+ * RK4 sub-steps and clamped to its bound; while stuck ydot = 0, so z and F_s hold and static
+ * friction balances A_p P_L - F_s. With a small yield displacement z is stiff at high speed
+ * (sdre_sim_specimen.h states the sub-steps verified and their accuracy).
+ *
  * Chamber volumes are V_0 at every position, as in eq. (9); chamber pressures for the sensors
  * follow from P_L with equal areas and a symmetric valve: P_A = (P_s + P_L)/2, P_B = (P_s - P_L)/2.
  */
@@ -39,6 +45,7 @@
 #include <stdint.h>
 #include <stdbool.h>
 #include "sdre_model.h"
+#include "sdre_sim_specimen.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,12 +73,14 @@ typedef struct sdre_sim_plant_config {
                                       controller's model); ve_zero_substitute_V is unused */
     sdre_sim_flow_law flow_law;  /**< load-flow law */
     double stroke_limit_m;       /**< end stops at +/- this (m), 0.2 on the rig */
+    sdre_sim_specimen specimen;  /**< the mounted isolator (kind none by default) */
 } sdre_sim_plant_config;
 
 /** Plant state. Caller-owned. */
 typedef struct sdre_sim_plant {
     sdre_sim_plant_config cfg;
     double x[SDRE_MODEL_N];      /**< true state [ydot, y, P_L, vedot, ve] */
+    double specimen_z;           /**< the specimen's hysteretic variable z (-), 0 at init */
     sdre_sim_motion motion;      /**< friction mode */
     double time_s;               /**< plant time (s) */
     uint32_t stick_events;       /**< sliding -> stuck transitions */
@@ -81,14 +90,16 @@ typedef struct sdre_sim_plant {
                                       sub-step (taken at the sub-step's end; should stay 0) */
 } sdre_sim_plant;
 
-/** @brief Paper parameters (sdre_model_params_default), orifice flow, +/-0.2 m stroke. */
+/** @brief Paper parameters (sdre_model_params_default), orifice flow, +/-0.2 m stroke, no
+ *         specimen (sdre_sim_specimen_default(): kind none). */
 void sdre_sim_plant_config_default(sdre_sim_plant_config *cfg);
 
 /**
  * @brief Initialise @p p at rest: y = @p y0_m, P_L = 0, spool at its unpowered rest v_e0,
  *        stuck, time 0.
- * @return false when the configuration is not usable (sdre_model_params_check fails, or a
- *         stroke limit that is not finite and positive); @p p is then untouched.
+ * @return false when the configuration is not usable (sdre_model_params_check fails, a
+ *         stroke limit that is not finite and positive, or sdre_sim_specimen_check fails);
+ *         @p p is then untouched.
  */
 bool sdre_sim_plant_init(sdre_sim_plant *p, const sdre_sim_plant_config *cfg, double y0_m);
 
@@ -109,10 +120,13 @@ double sdre_sim_plant_friction_level(const sdre_sim_plant_config *cfg);
  */
 void sdre_sim_plant_advance(sdre_sim_plant *p, double u_V, double duration_s, unsigned substeps);
 
+/** @brief The specimen force F_s (N) at the plant's state (0 without a specimen). */
+double sdre_sim_plant_specimen_force(const sdre_sim_plant *p);
+
 /** @brief Chamber pressures P_A = (P_s + P_L)/2, P_B = (P_s - P_L)/2 (Pa). */
 void sdre_sim_plant_chamber_pressures(const sdre_sim_plant *p, double *pa_Pa, double *pb_Pa);
 
-/** @brief true when every state component is finite. */
+/** @brief true when every state component (the specimen's z included) is finite. */
 bool sdre_sim_plant_finite(const sdre_sim_plant *p);
 
 #ifdef __cplusplus

@@ -10,6 +10,23 @@ void sdre_sim_reference_target(const sdre_sim_reference *ref, double time_s, siz
                                sdre_setpoint *sp)
 {
     memset(sp, 0, sizeof *sp);
+    if (ref->protocol != NULL) {
+        sdre_flat_reference flat;
+        sdre_protocol_where where;
+        if (sdre_protocol_eval(ref->protocol, time_s, &flat, &where) != SDRE_OK) {
+            size_t k;
+            for (k = 0; k <= SDRE_FLAT_ORDER; ++k) {
+                flat.y[k] = (double)NAN; /* latched by the controller as a setpoint fault */
+            }
+        }
+        sp->position_m = flat.y[0];
+        sp->velocity_m_s = flat.y[1];
+        sp->acceleration_m_s2 = flat.y[2];
+        sp->jerk_m_s3 = flat.y[3];
+        sp->snap_m_s4 = flat.y[4];
+        sp->crackle_m_s5 = flat.y[5];
+        return;
+    }
     if (!ref->use_trajectory) {
         /* The firmware's generator (the same on the board). */
         sdre_sine_setpoint(&ref->sine, time_s, sp);
@@ -56,7 +73,7 @@ void sdre_sim_reference_eval(const sdre_sim_reference *ref, double time_s, size_
                              sdre_setpoint *sp)
 {
     sdre_flat_reference flat;
-    if (!ref->use_trajectory || !ref->smooth_trajectory) {
+    if (ref->protocol != NULL || !ref->use_trajectory || !ref->smooth_trajectory) {
         sdre_sim_reference_target(ref, time_s, cursor, sp);
         return;
     }
@@ -188,12 +205,17 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     sine_fit fit;
     sdre_tick_report report;
     size_t cursor = 0;
+    size_t target_cursor = 0;
     uint32_t k, nticks;
     double y_max = -(double)INFINITY, y_min = (double)INFINITY;
     double yd_max = -(double)INFINITY, yd_min = (double)INFINITY;
     double sum_sq = 0.0;
     sdre_sim_sil_outcome outcome = SDRE_SIM_SIL_COMPLETED;
-    const double w = two_pi * cfg->reference.sine.frequency_hz;
+    /* what the plant is compared with: the reference, or the target of a drive table */
+    const sdre_sim_reference *measured = cfg->reference.metrics_target != NULL
+                                             ? cfg->reference.metrics_target
+                                             : &cfg->reference;
+    const double w = two_pi * measured->sine.frequency_hz;
     const double tick = cfg->rig.tick_s;
     double last_controller_time_s = 0.0;
 
@@ -212,6 +234,10 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
     if (work->init_status != SDRE_OK) {
         return SDRE_SIM_SIL_BAD_CONFIG;
     }
+    if (cfg->identification &&
+        sdre_excitation_init(&work->excitation, &cfg->excitation) != SDRE_OK) {
+        return SDRE_SIM_SIL_BAD_CONFIG;
+    }
     sdre_sim_rig_hal(&work->rig, &hal);
     nticks = (uint32_t)floor(cfg->duration_s / tick + 0.5);
     if (cfg->fault_campaign) {
@@ -226,10 +252,20 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
         double true_state[SDRE_MODEL_N];
         sdre_tick_outcome out;
         double controller_time_s;
+        const sdre_setpoint *excitation_sp = NULL; /* identification: the profile's setpoint */
 
         sdre_sim_campaign_before(&work->campaign, &work->rig, t);
-        sdre_sim_reference_target(&cfg->reference, t, &cursor, &sp);
+        sdre_sim_reference_target(measured, t, &target_cursor, &sp);
         sdre_sim_reference_eval(&cfg->reference, t, &cursor, &demand);
+        if (cfg->identification) {
+            /* the profile drives the controller; once aborted the controller holds the measured
+             * position (no setpoint) and the records keep the profile's last setpoint */
+            double offset_V = 0.0;
+            excitation_sp = sdre_excitation_reference(&work->excitation, t, &offset_V);
+            (void)sdre_controller_set_command_offset(&work->controller, offset_V);
+            sp = work->excitation.sp;
+            demand = work->excitation.sp;
+        }
         if (sdre_sim_fault_active(&work->rig.cfg.setpoint_fault, t)) {
             if (work->rig.cfg.setpoint_fault.kind == SDRE_SIM_FAULT_OFFSET) {
                 demand.position_m += work->rig.cfg.setpoint_fault.value_V; /* metres */
@@ -245,7 +281,12 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
         }
         last_controller_time_s = controller_time_s;
         memcpy(true_state, work->rig.plant.x, sizeof(true_state));
-        out = sdre_controller_step(&work->controller, &hal, controller_time_s, &demand, &report);
+        out = sdre_controller_step(&work->controller, &hal, controller_time_s,
+                                   cfg->identification && excitation_sp == NULL ? NULL : &demand,
+                                   &report);
+        if (cfg->identification) {
+            (void)sdre_excitation_check(&work->excitation, &report);
+        }
         metrics->ticks = k + 1u;
         if (report.faults != 0u && isnan(metrics->first_fault_s)) {
             metrics->first_fault_s = t;
@@ -261,6 +302,19 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
             rec.report = &report;
             rec.outcome = out;
             rec.valve_input_V = sdre_sim_rig_valve_input_V(&work->rig);
+            rec.specimen_force_N = sdre_sim_plant_specimen_force(&work->rig.plant);
+            rec.protocol_block = -1;
+            rec.protocol_cycle = -1;
+            rec.protocol_full_cycle = false;
+            if (measured->protocol != NULL) {
+                sdre_flat_reference flat;
+                sdre_protocol_where where;
+                if (sdre_protocol_eval(measured->protocol, t, &flat, &where) == SDRE_OK) {
+                    rec.protocol_block = where.block;
+                    rec.protocol_cycle = where.cycle;
+                    rec.protocol_full_cycle = where.full_cycle;
+                }
+            }
             on_tick(user, &rec);
         }
         if (!isfinite(report.u_V) || !state_finite(true_state)) {
@@ -296,7 +350,7 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
                 if (fabs(y) > metrics->max_abs_position_m) {
                     metrics->max_abs_position_m = fabs(y);
                 }
-                if (!cfg->reference.use_trajectory) {
+                if (!measured->use_trajectory && measured->protocol == NULL) {
                     sine_fit_add(&fit, w, t, y, sp.position_m);
                 }
             }
@@ -318,7 +372,8 @@ sdre_sim_sil_outcome sdre_sim_sil_run(const sdre_sim_sil_config *cfg, sdre_sim_s
         metrics->rms_error_m = sqrt(sum_sq / (double)metrics->window_ticks);
         metrics->p2p_error_m = (y_max - y_min) - (yd_max - yd_min);
     }
-    if (!cfg->reference.use_trajectory && metrics->window_ticks >= 3u && w > 0.0) {
+    if (!measured->use_trajectory && measured->protocol == NULL && metrics->window_ticks >= 3u &&
+        w > 0.0) {
         double cy[3], cd[3];
         if (solve3(fit.n, fit.rhs_y, cy) && solve3(fit.n, fit.rhs_d, cd)) {
             /* a sin + b cos = A sin(wt + phase), phase = atan2(b, a) */

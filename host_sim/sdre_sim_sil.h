@@ -13,6 +13,8 @@
 #include "sdre_sim_rig.h"
 #include "sdre_sim_campaign.h"
 #include "sdre_trajectory.h"
+#include "sdre_protocol.h"
+#include "sdre_excitation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -39,6 +41,14 @@ typedef struct sdre_sim_reference {
      *  sdre_sim_reference_smooth(). */
     bool smooth_trajectory;
     sdre_trajectory_smoother smoother; /**< of the trajectory, when smooth_trajectory */
+    /** NULL, or a test protocol (sdre_protocol.h, caller-owned): then the reference is the
+     *  protocol, six entries from sdre_protocol_eval() for the controller and for the metrics
+     *  alike, and use_trajectory, sine and trajectory are ignored. */
+    const sdre_protocol *protocol;
+    /** NULL, or what sdre_sim_sil_run()'s metrics compare with instead of this reference (its
+     *  sdre_sim_reference_target()) while the controller follows this one: the target of a
+     *  corrected drive table (sdre-twr, tools/twr). Caller-owned. */
+    const struct sdre_sim_reference *metrics_target;
 } sdre_sim_reference;
 
 /** @brief The sample period of a uniformly sampled trajectory: (t_last - t_0) / (count - 1) (s);
@@ -81,6 +91,13 @@ typedef struct sdre_sim_tick {
     const sdre_tick_report *report;     /**< the controller's report of this tick */
     sdre_tick_outcome outcome;
     double valve_input_V;               /**< what the valve received over [t_k, t_k+1) */
+    double specimen_force_N;            /**< true specimen force F_s at t_k (N), 0 without a
+                                             specimen (sdre_sim_specimen.h) */
+    int32_t protocol_block;             /**< block of the protocol the metrics compare with at
+                                             t_k; -1 without a protocol, before and after it */
+    int32_t protocol_cycle;             /**< cycle inside that block; -1 outside cycles */
+    bool protocol_full_cycle;           /**< a cycle at the block's full amplitude, not a ramp
+                                             cycle */
 } sdre_sim_tick;
 
 /** Called once per tick (may be NULL). */
@@ -95,6 +112,11 @@ typedef struct sdre_sim_sil_config {
     double metrics_start_s;             /**< metrics use t >= this (s) */
     bool fault_campaign;                /**< run a fault campaign (sdre_sim_campaign.h) */
     uint64_t fault_campaign_seed;       /**< its seed */
+    bool identification;                /**< the commissioning profile `excitation` drives the
+                                             controller (setpoint and command offset) instead
+                                             of the reference, which the metrics then ignore:
+                                             they compare with the profile's setpoint */
+    sdre_excitation_config excitation;  /**< the profile (sdre_excitation.h) */
 } sdre_sim_sil_config;
 
 /** Metrics over the window t >= metrics_start_s (error = true plant y - y_d). */
@@ -140,6 +162,7 @@ typedef struct sdre_sim_sil {
     sdre_sim_rig rig;
     sdre_status init_status;           /**< of sdre_controller_init() */
     sdre_sim_campaign campaign;        /**< the fault campaign and its results */
+    sdre_excitation excitation;        /**< the commissioning profile's state (identification) */
 } sdre_sim_sil;
 
 /**

@@ -16,8 +16,12 @@ set(CMAKE_SIZE ${SDRE_CROSS_PREFIX}size CACHE FILEPATH "Section sizes")
 
 # The 750 has no fsqrt: the core's square root is its own portable one (firmware/sdre_sqrt.h,
 # exact to the bit against the C library, half of glibc's software sqrt; docs/wcet.md).
-set(CMAKE_C_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT")
-set(CMAKE_CXX_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT")
+# Position-dependent code (-fno-pie, linked -no-pie), as the board's absolutely linked application
+# is built: the footprint and the worst-tick bound (tools/wcet) measure the same instructions, with
+# no GOT loads.
+set(CMAKE_C_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT -fno-pie")
+set(CMAKE_CXX_FLAGS_INIT "-mcpu=750 -mhard-float -DSDRE_PORTABLE_SQRT -fno-pie")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-no-pie")
 # -O2 for Release: the core must fit the board's 64 KiB text budget (tools/footprint); -O3's
 # inlining and unrolling cost about a tenth more text for little speed on the 750. Floating-point
 # results are the same (no contraction, no fast-math at either level).

@@ -255,6 +255,13 @@ typedef struct sdre_controller_config {
                                        (s, >= 0; default half a tick: the DAC holds the command
                                        for one tick, its mean lies half a tick later) */
     sdre_adaptation_config adaptation; /**< tracking: flow-gain adaptation of the inverse */
+    bool force_observer;          /**< tracking: the inverse's load pressure includes the
+                                       specimen force estimated from the chamber pressures
+                                       (sdre_force_observer, docs/tracking.md); default true */
+    double force_observer_hz;     /**< the observer's bandwidth (Hz, > 0, 2 pi f tick < 1);
+                                       default 12 */
+    double force_observer_stick_m_s; /**< below this estimated speed the observer's friction
+                                       may stick (m/s, > 0); default 0.002 */
 } sdre_controller_config;
 
 /** The reference of one tick: desired position and its time derivatives. The paper's law uses
@@ -309,6 +316,11 @@ typedef struct sdre_tick_report {
     sdre_supervisor_phase phase;         /**< the reference sequence after this tick */
     double position_residual_m[2];       /**< position residual: of the last short block, and
                                               the long blocks' sum (m) */
+    double specimen_force_estimate_N;    /**< the force the specimen exerts on the rod,
+                                              estimated from the chamber pressures and the
+                                              position (sdre_force_observer, every mode); on a
+                                              tick without valid readings the last estimate; 0
+                                              before the first valid reading (N) */
 } sdre_tick_report;
 
 /** Controller state. Caller-owned; treat the fields as read-only. */
@@ -319,6 +331,7 @@ typedef struct sdre_controller {
     double state[SDRE_MODEL_N];          /**< last good estimated state */
     sdre_gain_ws ws;                     /**< the law's gain workspace */
     sdre_adaptation adaptation;          /**< tracking: the inverse's flow-gain estimates */
+    sdre_force_observer force_observer;  /**< the specimen-force estimate */
     double estimate_lag_s[3];            /**< tracking: lags of the position, pressure and
                                               spool estimates (s), from the configuration */
     /* The supervisor's memory. */
@@ -337,6 +350,9 @@ typedef struct sdre_controller {
     uint32_t fault_ticks;                /**< ticks in the safe state */
     uint32_t saturated_ticks;            /**< ticks whose command was at a DAC limit
                                               (sdre_tick_report::saturated) */
+    double command_offset_V;             /**< added to the law's command before the limits
+                                              (V; 0 after init): the commissioning profile's
+                                              command chirp, sdre_controller_set_command_offset() */
 } sdre_controller;
 
 /** @brief The paper's set-up: default model, q = 1e6, r = 1, 160 Hz position filter (chosen in
@@ -382,6 +398,14 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
  * @return true when the faults were cleared; false for a NULL @p c.
  */
 bool sdre_controller_clear_faults(sdre_controller *c);
+
+/**
+ * @brief Add @p offset_V to the law's command of the following ticks, before the DAC limits and
+ *        the slew limit (commissioning, sdre_excitation.h); a safe tick still sends the safe
+ *        command. 0 (the value after init) is the plain law.
+ * @return true when set; false for a NULL @p c or a non-finite @p offset_V (nothing changes).
+ */
+bool sdre_controller_set_command_offset(sdre_controller *c, double offset_V);
 
 /**
  * @brief Operator reset: clear the latched faults whose cause has gone. A fault's cause is

@@ -45,6 +45,51 @@ void sdre_svf_prime(sdre_svf *f, double input);
 /** @brief One tick: the input ramps linearly from the previous sample to @p input. */
 void sdre_svf_update(sdre_svf *f, double input);
 
+/** Specimen-force observer: the force the specimen exerts on the rod, from the position reading
+ *  and the measured load pressure through the model's force balance (7),
+ *  m yddot + sigma ydot + F_f + F = A_p P_L, with F modelled as a ramp (F, dF/dt as states).
+ *  States [y, ydot, F, dF/dt], the innovation y_reading - y; the four error poles all at
+ *  -2 pi bandwidth, so a constant or ramp force is estimated without steady error. Friction:
+ *  (F_c + mu N) sgn(ydot) while |ydot| >= stick_speed; below it the friction takes whatever of the
+ *  net force it can hold (at most F_c + mu N): the stuck mass of the rig, so that at a turn of
+ *  the motion, where the rig's friction reverses, the reversal is not read as specimen force. */
+typedef struct sdre_force_observer {
+    double gain[4];        /**< innovation gains of y, ydot, F, dF/dt */
+    double mass_kg;        /**< model m (kg) */
+    double viscous_Ns_m;   /**< model sigma (N s/m) */
+    double area_m2;        /**< model A_p (m^2) */
+    double friction_N;     /**< model F_c + mu N (N) */
+    double stick_speed_m_s; /**< below this estimated speed the friction may stick (m/s) */
+    double tick_s;         /**< period (s) */
+    double position_m;     /**< estimated y (m) */
+    double velocity_m_s;   /**< estimated ydot (m/s) */
+    double force_N;        /**< estimated specimen force F (N); 0 before the first reading */
+    double force_rate_N_s; /**< estimated dF/dt (N/s); 0 before the first reading */
+    bool primed;           /**< the observer holds a valid reading */
+} sdre_force_observer;
+
+/**
+ * @brief Design @p obs for the model @p p, the bandwidth @p bandwidth_hz (Hz, the error poles),
+ *        the stick speed @p stick_speed_m_s (m/s) and the tick @p tick_s (s); estimates 0, not
+ *        primed. The caller checks the arguments (finite, positive; 2 pi bandwidth tick < 1 for
+ *        a stable discrete observer). Returns nothing; a NULL argument is ignored.
+ */
+void sdre_force_observer_init(sdre_force_observer *obs, const sdre_model_params *p,
+                              double bandwidth_hz, double stick_speed_m_s, double tick_s);
+
+/**
+ * @brief One tick of valid readings: position (m) and load pressure P_A - P_B (Pa). The first
+ *        after init or sdre_force_observer_restart() primes it: y = reading, ydot = 0,
+ *        dF/dt = 0 and F = A_p P_L (at rest, the friction taken as 0). Returns nothing; a NULL
+ *        @p obs is ignored.
+ */
+void sdre_force_observer_update(sdre_force_observer *obs, double position_m,
+                                double load_pressure_Pa);
+
+/** @brief The next update primes again; the estimates keep their last values until then.
+ *         Returns nothing; a NULL @p obs is ignored. */
+void sdre_force_observer_restart(sdre_force_observer *obs);
+
 /** Estimator state. Caller-owned (the controller embeds one); treat the fields as read-only. */
 typedef struct sdre_estimator {
     sdre_svf position_filter;    /**< value y (m), rate ydot (m/s) */

@@ -50,16 +50,31 @@ typedef enum sdre_gain_method {
  *  repeated once from a cold start, so one tick runs at most twice this many sweeps: the bound
  *  that makes the tick's worst case finite (docs/wcet.md). */
 #define SDRE_STRUCTURED_MAX_SWEEPS 60u
+/** Aberth sweeps one controller tick may run (sdre_law_compute() sets it as
+ *  sdre_structured_ws::sweep_budget): the cap that bounds the tick (docs/wcet.md). The solved
+ *  ticks of every closed loop of the tests needed at most 4 (docs/wcet.md has the histogram);
+ *  one more is the margin. */
+#define SDRE_STRUCTURED_TICK_SWEEPS 5u
+/** Budgeted calls in a row an unfinished solve is carried over before the next call starts cold
+ *  again (SDRE_STRUCTURED_TICK_SWEEPS times this many sweeps from one start). */
+#define SDRE_STRUCTURED_MAX_CARRIES 8u
 
 /** Scratch and warm-start memory of the structured route. Initialise with
  *  sdre_structured_ws_init(); reuse it from tick to tick (the previous roots are the starting
  *  points of the next solve). */
 typedef struct sdre_structured_ws {
-    sdre_complex w_roots[SDRE_MODEL_N]; /**< roots of the quintic in w = s^2 of the last solve */
+    sdre_complex w_roots[SDRE_MODEL_N]; /**< roots of the quintic in w = s^2 of the last solve,
+                                             or the iterates of an unfinished one (carries > 0) */
     bool warm;                          /**< w_roots hold a converged solution */
-    unsigned sweeps;                    /**< Aberth sweeps of the last solve */
+    unsigned sweeps;                    /**< Aberth sweeps of the last call */
     sdre_complex poles[SDRE_MODEL_N];   /**< closed-loop poles (stable eigenvalues of H) of the
-                                             last SDRE_OK solve (1/s) */
+                                             last SDRE_OK solve (1/s); a later call that fails
+                                             after its roots may have overwritten them */
+    unsigned sweep_budget;              /**< sweeps one call may run; 0 (the default): a
+                                             complete solve, SDRE_STRUCTURED_MAX_SWEEPS and, when
+                                             a warm start runs out, as many from a cold start */
+    unsigned carries;                   /**< budgeted calls in a row that ran out of sweeps:
+                                             the next call resumes from their iterates */
 } sdre_structured_ws;
 
 /** Unknowns of a symmetric SDRE_MAX_N x SDRE_MAX_N Lyapunov solution: n(n+1)/2 = 36. */
@@ -146,7 +161,10 @@ void sdre_structured_quintic(const sdre_sdc *sdc, double q_over_r, double c[SDRE
  * @return SDRE_OK with @p K written and ws->poles the closed-loop poles;
  *         SDRE_NOT_STABILIZABLE when a35 == 0 (dead band, |P_L| >= P_s), q == 0 (nothing to
  *         regulate: no stabilizing optimum), or a root lies on the imaginary axis; SDRE_NO_CONVERGENCE when Aberth hit its cap from both warm and cold
- *         starts or a post-check failed (K_y != sqrt(q/r) to 1e-6, non-finite K);
+ *         starts or a post-check failed (K_y != sqrt(q/r) to 1e-6, non-finite K); with a
+ *         ws->sweep_budget also when the solve ran out of that budget: then its iterates are
+ *         kept in ws->w_roots and the next call resumes from them (ws->carries counts such
+ *         calls; after SDRE_STRUCTURED_MAX_CARRIES the next call starts cold);
  *         SDRE_INVALID_INPUT for NULL, non-finite entries, q < 0, r <= 0, q or r non-finite,
  *         or q/r not representable (overflow).
  *         @p K is untouched on every status but SDRE_OK.

@@ -151,6 +151,21 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
                                          const sdre_flat_reference *ref,
                                          sdre_inverse_output *out);
 
+/**
+ * @brief The inverse with a specimen on the rod: (7) becomes
+ *        A_p P_L = m y'' + sigma y' + F_f + F_s, with F_s the force the specimen exerts on the rod
+ *        along the reference, given with its first three time derivatives.
+ * @param specimen_force F_s (N), dF_s/dt (N/s), d2F_s/dt2 (N/s^2), d3F_s/dt3 (N/s^3); NULL: no
+ *        specimen (sdre_inverse_compute()).
+ * @return as sdre_inverse_compute(); SDRE_INVERSE_INVALID_INPUT also for a non-finite entry of
+ *         @p specimen_force (out: the rest state described there).
+ */
+sdre_inverse_status sdre_inverse_compute_loaded(const sdre_model_params *p,
+                                                const sdre_inverse_config *cfg,
+                                                const sdre_flat_reference *ref,
+                                                const double specimen_force[4],
+                                                sdre_inverse_output *out);
+
 #ifdef __cplusplus
 }
 #endif

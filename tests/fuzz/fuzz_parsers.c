@@ -9,6 +9,9 @@
  *   4  sdre-sil's command line (host_sim/sdre_sil_options.c): NUL-separated arguments
  *   5  sdre-sil --trajectory FILE: the trajectory reader (load_trajectory() of
  *      host_sim/sdre_sil_run.c), reached through sdre_sil_run() with a two-tick run
+ *   6  sdre-sil --protocol: a protocol file's text (host_sim/sdre_sim_protocol_io.c), or with
+ *      the knob's high bit the qualification form; an accepted protocol evaluated finite and
+ *      inside its extent
  *
  * Invariants, any violation aborts (ASan reports every read out of bounds): a reader accepts
  * or rejects, with a status of its enum; what it accepts is what its header promises (field
@@ -30,6 +33,7 @@
 #include "sdre_reference.h"
 #include "sdre_sil_options.h"
 #include "sdre_sil_run.h"
+#include "sdre_sim_protocol_io.h"
 
 #define SENTINEL_BYTE 0xA5u
 
@@ -392,6 +396,50 @@ static void fuzz_trajectory(const uint8_t *data, size_t size, uint8_t flags)
     FUZZ_CHECK(result.config.reference.trajectory.position_m == NULL);
 }
 
+/* A protocol text: accepted means initialised and evaluable everywhere; refused means a
+ * terminated message and the protocol untouched. */
+static void fuzz_protocol(const uint8_t *data, size_t size, uint8_t knob)
+{
+    static sdre_protocol p, before;
+    static char text[8193];
+    char message[SDRE_SIL_MESSAGE_MAX + 1];
+    const size_t message_len = 1u + (knob & 0x7Fu) * 4u;
+    const size_t skip = (knob & 0x80u) ? 14u : 0u; /* room for "qualification:" */
+    const size_t len = size < sizeof text - 1u - skip ? size : sizeof text - 1u - skip;
+    bool ok;
+    memcpy(text, "qualification:", skip);
+    memcpy(text + skip, data, len);
+    text[skip + len] = '\0';
+    memset(&p, SENTINEL_BYTE, sizeof p);
+    memcpy(&before, &p, sizeof p);
+    memset(message, SENTINEL_BYTE, sizeof message);
+    ok = skip > 0u ? sdre_sim_protocol_from_spec(text, 0.0, &p, message, message_len)
+                   : sdre_sim_protocol_parse(text, "fuzz", 0.0, &p, message, message_len);
+    FUZZ_CHECK(message[message_len] == (char)SENTINEL_BYTE);
+    if (!ok) {
+        FUZZ_CHECK(terminated_within(message, message_len));
+        FUZZ_CHECK(memcmp(&p, &before, sizeof p) == 0);
+        return;
+    }
+    FUZZ_CHECK(p.ready && p.count >= 1u && p.count <= SDRE_PROTOCOL_MAX_BLOCKS);
+    FUZZ_CHECK(isfinite(p.start_s[p.count]) && p.min_position_m <= p.max_position_m);
+    {
+        size_t i;
+        for (i = 0; i <= 64u; ++i) {
+            sdre_flat_reference r;
+            sdre_protocol_where w;
+            const double t = p.start_s[p.count] * (double)i / 64.0;
+            /* a huge amplitude at a high frequency may overflow: refused, never non-finite */
+            if (sdre_protocol_eval(&p, t, &r, &w) == SDRE_OK) {
+                FUZZ_CHECK(isfinite(r.y[0]) && isfinite(r.y[5]));
+                FUZZ_CHECK(r.y[0] >= p.min_position_m - 1e-9 * (1.0 + fabs(p.min_position_m)) &&
+                           r.y[0] <= p.max_position_m + 1e-9 * (1.0 + fabs(p.max_position_m)));
+                FUZZ_CHECK(w.block >= -1 && w.block < (int32_t)p.count && w.cycle >= -1);
+            }
+        }
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -404,7 +452,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     knob = data[1];
     data += 2;
     size -= 2u;
-    switch (selector % 6u) {
+    switch (selector % 7u) {
     case 0:
         /* small buffers exercise TOO_LONG; the tool's own size now and then */
         fuzz_hydraulic_lines(data, size, (knob & 0x80u) ? SDRE_CSV_LINE_MAX : 2u + (knob & 0x7Fu));
@@ -422,8 +470,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_sil_args(data, size, (knob & 0x80u) ? SDRE_SIL_MESSAGE_MAX : 1u + (knob & 0x3Fu),
                       (knob & 0x40u) != 0u);
         break;
-    default:
+    case 5:
         fuzz_trajectory(data, size, knob);
+        break;
+    default:
+        fuzz_protocol(data, size, knob);
         break;
     }
     return 0;

@@ -19,6 +19,8 @@ else()
 endif()
 list(APPEND expected
   ${LIBDIR}/libsdre_core.a
+  ${LIBDIR}/libsdre_protocol.a
+  ${LIBDIR}/libsdre_excitation.a
   ${LIBDIR}/cmake/sdre/sdreConfig.cmake
   ${LIBDIR}/cmake/sdre/sdreConfigVersion.cmake
   ${LIBDIR}/cmake/sdre/sdreTargets.cmake

@@ -15,6 +15,11 @@ function [keys, values] = json_pairs(path)
   tokens = regexp(fileread(path), '"(\w+)": ("[^"]*"|\[[^\]]*\]|[^,\n]+)', 'tokens');
   keys = cellfun(@(t) t{1}, tokens, 'UniformOutput', false);
   values = cellfun(@(t) t{2}, tokens, 'UniformOutput', false);
+  % The per-cycle results of a protocol run (lists of objects) are in the JSON file only; info
+  % holds the flat metrics. These cases run no protocol, so the lists are empty.
+  keep = ~ismember(keys, {'cycles', 'blocks'});
+  keys = keys(keep);
+  values = values(keep);
 end
 
 % A value of info as sdre-sil writes it in the JSON.
@@ -74,7 +79,7 @@ function check_case(tool, work, name, args, options, timing)
   % t, y, u against the log: time_s (microseconds), y_true_m and u_V (9 digits).
   f = fopen(log);
   header = strsplit(fgetl(f), ',');
-  columns = textscan(f, [repmat('%f', 1, 25) '%s%s%f'], 'Delimiter', ',');
+  columns = textscan(f, [repmat('%f', 1, 25) '%s%s' repmat('%f', 1, 6)], 'Delimiter', ',');
   fclose(f);
   column = @(name) columns{strcmp(header, name)};
   n = info.ticks;

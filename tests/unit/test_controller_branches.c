@@ -329,6 +329,52 @@ static void test_reset_restarts_the_load_pressure_run(void **state)
     }
 }
 
+/* ---- reset of a following-error fault ------------------------------------------------- */
+
+static void test_reset_restarts_the_following_run(void **state)
+{
+    /* Following-error limit 25 mm for 3 ticks, action INDICATE; the reading rests at 10 mm,
+     * a setpoint at 50 mm is 40 mm off, one at 10 mm none. */
+    sdre_controller_config cfg;
+    hal_double dbl;
+    sdre_hal hal;
+    sdre_tick_report rep;
+    sdre_setpoint far, near;
+    uint32_t remaining = 0u;
+    double t = 0.0;
+    int k;
+    (void)state;
+    quiet_config(&cfg);
+    cfg.following_error_m = 0.025;
+    cfg.following_error_ticks = 3u;
+    cfg.following_error_action = SDRE_ACTION_INDICATE;
+    assert_int_equal(sdre_controller_init(&g_ctl, &cfg), SDRE_OK);
+    memset(&dbl, 0, sizeof dbl);
+    memset(&far, 0, sizeof far);
+    memset(&near, 0, sizeof near);
+    far.position_m = 0.05;
+    near.position_m = 0.01;
+    hal.ops = &k_double_ops;
+    hal.ctx = &dbl;
+    set_readings(&dbl, 0.01, 3e6, 3e6, 2.0);
+    for (k = 0; k < 3; ++k, t += 1e-3) {
+        sdre_controller_step(&g_ctl, &hal, t, &far, &rep);
+        assert_int_equal(rep.faults, k == 2 ? (uint32_t)SDRE_FAULT_FOLLOWING_ERROR : 0u);
+    }
+    /* one tick on the setpoint, one off: the run is 1 of 3, the cause is gone */
+    sdre_controller_step(&g_ctl, &hal, t, &near, &rep);
+    t += 1e-3;
+    assert_int_not_equal(sdre_controller_step(&g_ctl, &hal, t, &far, &rep), SDRE_TICK_SAFE);
+    t += 1e-3;
+    assert_true(sdre_controller_reset(&g_ctl, &remaining));
+    assert_int_equal(remaining, 0u);
+    /* fresh evidence: three more ticks off the setpoint before it latches again */
+    for (k = 0; k < 3; ++k, t += 1e-3) {
+        sdre_controller_step(&g_ctl, &hal, t, &far, &rep);
+        assert_int_equal(rep.faults, k == 2 ? (uint32_t)SDRE_FAULT_FOLLOWING_ERROR : 0u);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -337,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_gain_failure_is_counted),
         cmocka_unit_test(test_reset_restarts_the_load_pressure_run),
+        cmocka_unit_test(test_reset_restarts_the_following_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -192,6 +192,123 @@ static void test_warm_start_far_away_falls_back_to_cold(void **state)
     }
 }
 
+/* ---- the per-call sweep budget (the controller tick's cap) ------------------------------ */
+
+/* The docs/design.md section 3 example, K as printed there (five digits). */
+static void design_example_sdc(sdre_sdc *sdc)
+{
+    sdre_model_params p;
+    const double x[SDRE_MODEL_N] = {0.1, 0.01, 1e6, 0.0, 2.0};
+    sdre_model_params_default(&p);
+    assert_int_equal(sdre_model_sdc(&p, x, sdc), SDRE_OK);
+}
+
+static void assert_design_gain(const double K[SDRE_MODEL_N])
+{
+    static const double want[SDRE_MODEL_N] = {-0.24375, 1000.0, 1.9307e-7, 4.4131e-3, 1.0516};
+    size_t i;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ASSERT_CLOSE(K[i], want[i], 1e-4, 0.0);
+    }
+}
+
+static void test_budgeted_solve_resumes(void **state)
+{
+    sdre_sdc sdc;
+    sdre_structured_ws ws, full;
+    double K[SDRE_MODEL_N], K_full[SDRE_MODEL_N];
+    unsigned calls = 0, total = 0;
+    sdre_status st = SDRE_NO_CONVERGENCE;
+    size_t i;
+    (void)state;
+    design_example_sdc(&sdc);
+    sdre_structured_ws_init(&full);
+    assert_int_equal(full.sweep_budget, 0u); /* the default: a complete solve */
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &full, K_full), SDRE_OK);
+    assert_design_gain(K_full);
+    assert_true(full.sweeps > 2u); /* a cold start needs more than two sweeps */
+    /* Two sweeps a call from a cold start: the first calls hold (K untouched), each resuming
+     * from the iterates the one before left; then the same gain as the complete solve. */
+    sdre_structured_ws_init(&ws);
+    ws.sweep_budget = 2u;
+    fill_sentinel(K);
+    while (st == SDRE_NO_CONVERGENCE && calls < 10u) {
+        st = sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K);
+        ++calls;
+        assert_true(ws.sweeps <= 2u);
+        total += ws.sweeps;
+        if (st == SDRE_NO_CONVERGENCE) {
+            assert_untouched(K);
+            assert_false(ws.warm);
+            assert_int_equal(ws.carries, calls);
+        }
+    }
+    assert_int_equal(st, SDRE_OK);
+    assert_true(calls >= 2u);
+    assert_int_equal(ws.carries, 0u);
+    assert_true(ws.warm);
+    assert_int_equal(total, full.sweeps); /* resumed, not restarted: the same sweeps in all */
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ASSERT_CLOSE(K[i], K_full[i], 1e-13, 0.0);
+    }
+}
+
+static void test_budgeted_solve_restarts_cold(void **state)
+{
+    sdre_sdc sdc;
+    sdre_structured_ws ws;
+    double K[SDRE_MODEL_N];
+    unsigned calls;
+    sdre_status st = SDRE_NO_CONVERGENCE;
+    size_t i;
+    (void)state;
+    design_example_sdc(&sdc);
+    /* A warm start twenty decades away closes in by a constant factor a sweep: one sweep a
+     * call stays unfinished for SDRE_STRUCTURED_MAX_CARRIES calls, then the next call starts
+     * over from the Newton polygon and the solve finishes within a cold start's sweeps. */
+    sdre_structured_ws_init(&ws);
+    ws.sweep_budget = 1u;
+    ws.warm = true;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ws.w_roots[i].re = 1e30 * (double)(i + 1u);
+        ws.w_roots[i].im = 1e29 * (double)(i + 1u);
+    }
+    fill_sentinel(K);
+    for (calls = 1; calls <= SDRE_STRUCTURED_MAX_CARRIES; ++calls) {
+        assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K), SDRE_NO_CONVERGENCE);
+        assert_int_equal(ws.carries, calls);
+    }
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K), SDRE_NO_CONVERGENCE);
+    assert_int_equal(ws.carries, 0u); /* given up: the next call starts cold */
+    assert_false(ws.warm);
+    assert_untouched(K);
+    for (calls = 0; st == SDRE_NO_CONVERGENCE && calls < 10u; ++calls) {
+        st = sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K);
+    }
+    assert_int_equal(st, SDRE_OK);
+    assert_true(calls <= 8u);
+    assert_design_gain(K);
+}
+
+static void test_tiny_root_reaches_the_poles(void **state)
+{
+    sdre_sdc sdc;
+    double K[SDRE_MODEL_N];
+    sdre_structured_ws ws;
+    (void)state;
+    open_valve_sdc(&sdc);
+    /* a35 = 1e-146, just off a dead-band edge: the quintic's smallest root is near 1e-294,
+     * whose squared magnitude underflows (the poles take hypot there). The K_y check then
+     * rejects the gain, which has lost its digits to the 1e147 spread of the poles. */
+    sdc.a35 = 1e-146;
+    sdre_structured_ws_init(&ws);
+    fill_sentinel(K);
+    assert_int_equal(sdre_gain_structured(&sdc, 1e6, 1.0, &ws, K), SDRE_NO_CONVERGENCE);
+    assert_true(ws.sweeps > 0u && ws.sweeps < SDRE_STRUCTURED_MAX_SWEEPS); /* roots found */
+    assert_false(ws.warm);
+    assert_untouched(K);
+}
+
 /* ---- the generic route's input checks ------------------------------------------------ */
 
 static void test_generic_invalid_input(void **state)
@@ -265,6 +382,9 @@ int main(void)
         cmocka_unit_test(test_overflowing_quintic_does_not_converge),
         cmocka_unit_test(test_underflowing_quintic_does_not_converge),
         cmocka_unit_test(test_warm_start_far_away_falls_back_to_cold),
+        cmocka_unit_test(test_budgeted_solve_resumes),
+        cmocka_unit_test(test_budgeted_solve_restarts_cold),
+        cmocka_unit_test(test_tiny_root_reaches_the_poles),
         cmocka_unit_test(test_generic_invalid_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -68,6 +68,44 @@ static void test_fresh_gain(void **state)
     ASSERT_CLOSE(out.u_unlimited_V, u, 1e-12, 1e-12);
 }
 
+static void test_unfinished_solve_holds_the_gain(void **state)
+{
+    fixture *f = (fixture *)*state;
+    const double x[SDRE_MODEL_N] = {0.01, 0.01, 1e6, 0.0, 2.0}; /* spool open */
+    static sdre_gain_ws ws;
+    sdre_law_output out;
+    double K[SDRE_MODEL_N];
+    unsigned ticks;
+    size_t i;
+    /* Warm roots twenty decades away: a tick's SDRE_STRUCTURED_TICK_SWEEPS sweeps do not
+     * finish the solve, so the law holds the gain and the next tick resumes. */
+    f->ws.structured.warm = true;
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        f->ws.structured.w_roots[i].re = 1e30 * (double)(i + 1u);
+        f->ws.structured.w_roots[i].im = 1e29 * (double)(i + 1u);
+    }
+    assert_int_equal(sdre_law_compute(&f->cfg, x, &f->demand, k_held, &f->ws, &out), 0u);
+    assert_int_equal(out.gain_status, SDRE_NO_CONVERGENCE);
+    assert_memory_equal(out.gain, k_held, sizeof out.gain);
+    assert_int_equal(f->ws.structured.sweep_budget, SDRE_STRUCTURED_TICK_SWEEPS);
+    assert_int_equal(f->ws.structured.sweeps, SDRE_STRUCTURED_TICK_SWEEPS);
+    assert_int_equal(f->ws.structured.carries, 1u);
+    /* within the carries and one cold start the gain is back: the complete solve's */
+    for (ticks = 1; out.gain_status != SDRE_OK && ticks < SDRE_STRUCTURED_MAX_CARRIES + 4u;
+         ++ticks) {
+        assert_int_equal(sdre_law_compute(&f->cfg, x, &f->demand, k_held, &f->ws, &out), 0u);
+        assert_true(f->ws.structured.sweeps <= SDRE_STRUCTURED_TICK_SWEEPS);
+    }
+    assert_int_equal(out.gain_status, SDRE_OK);
+    sdre_gain_ws_init(&ws);
+    assert_int_equal(sdre_gain_hydraulic(&f->cfg.model, x, f->cfg.q, f->cfg.r,
+                                         SDRE_METHOD_STRUCTURED, &ws, K),
+                     SDRE_OK);
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ASSERT_CLOSE(out.gain[i], K[i], 1e-12, 0.0);
+    }
+}
+
 static void test_feed_forward(void **state)
 {
     fixture *f = (fixture *)*state;
@@ -169,6 +207,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_held_gain_in_dead_band, setup),
         cmocka_unit_test_setup(test_fresh_gain, setup),
+        cmocka_unit_test_setup(test_unfinished_solve_holds_the_gain, setup),
         cmocka_unit_test_setup(test_feed_forward, setup),
         cmocka_unit_test_setup(test_dac_limits_and_saturation, setup),
         cmocka_unit_test_setup(test_deadband_compensation, setup),

@@ -188,6 +188,47 @@ static void test_poly_roots_guards(void **state)
     assert_int_equal(sdre_poly_roots(2, ok, false, 0, roots, &sweeps), SDRE_NO_CONVERGENCE);
 }
 
+static void test_poly_roots_subnormal_start(void **state)
+{
+    /* 1e-310 + z: a subnormal coefficient (its log2 from frexp) and a start radius of about
+     * 2^-1030, below the normal range (built by ldexp). A root that small is not resolved (the
+     * squared residual of the stop rule underflows); the start must stay finite and that small. */
+    const double c1[2] = {1e-310, 1.0};
+    /* z^2 + 1e-310 z - 1: a subnormal middle coefficient, roots (-e +- sqrt(e^2 + 4)) / 2 */
+    const double c2[3] = {-1.0, 1e-310, 1.0};
+    sdre_complex roots[SDRE_POLY_MAX_DEGREE];
+    unsigned sweeps = 0;
+    double hi, lo;
+    (void)state;
+    assert_int_equal(sdre_poly_roots(1, c1, false, 50, roots, &sweeps), SDRE_OK);
+    assert_true(isfinite(roots[0].re) && isfinite(roots[0].im));
+    assert_true(fabs(roots[0].re) + fabs(roots[0].im) < 1e-308);
+    assert_true(fabs(roots[0].re) + fabs(roots[0].im) > 1e-312);
+    assert_int_equal(sdre_poly_roots(2, c2, false, 50, roots, &sweeps), SDRE_OK);
+    hi = roots[0].re > roots[1].re ? roots[0].re : roots[1].re;
+    lo = roots[0].re > roots[1].re ? roots[1].re : roots[0].re;
+    ASSERT_CLOSE(hi, 1.0, 1e-15, 0.0);
+    ASSERT_CLOSE(lo, -1.0, 1e-15, 0.0);
+    assert_true(fabs(roots[0].im) <= 1e-15 && fabs(roots[1].im) <= 1e-15);
+}
+
+static void test_poly_roots_huge_derivative(void **state)
+{
+    /* 1e160 (z^2 - 1): roots +-1, with |p'(z)|^2 = 4e320 |z|^2 beyond the double range: the
+     * corrections must not square p' (Smith's division) */
+    const double c[3] = {-1e160, 0.0, 1e160};
+    sdre_complex roots[SDRE_POLY_MAX_DEGREE];
+    unsigned sweeps = 0;
+    double hi, lo;
+    (void)state;
+    assert_int_equal(sdre_poly_roots(2, c, false, 50, roots, &sweeps), SDRE_OK);
+    hi = roots[0].re > roots[1].re ? roots[0].re : roots[1].re;
+    lo = roots[0].re > roots[1].re ? roots[1].re : roots[0].re;
+    ASSERT_CLOSE(hi, 1.0, 1e-15, 0.0);
+    ASSERT_CLOSE(lo, -1.0, 1e-15, 0.0);
+    assert_true(fabs(roots[0].im) <= 1e-15 && fabs(roots[1].im) <= 1e-15);
+}
+
 static void test_poly_roots_zero_coefficients(void **state)
 {
     /* z^2 - 1 (roots +-1) and z^4 - 16 (roots +-2, +-2i): the Newton polygon skips the zero
@@ -238,6 +279,8 @@ int main(void)
         cmocka_unit_test(test_hqr_overflowing_eigenvalues),
         cmocka_unit_test(test_poly_roots_guards),
         cmocka_unit_test(test_poly_roots_zero_coefficients),
+        cmocka_unit_test(test_poly_roots_subnormal_start),
+        cmocka_unit_test(test_poly_roots_huge_derivative),
         cmocka_unit_test(test_poly_roots_bad_warm_starts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

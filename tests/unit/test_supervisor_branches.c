@@ -408,6 +408,66 @@ static void test_outputs_without_memory(void **state)
     assert_string_equal(sdre_fault_name(0u), "unknown");
 }
 
+/* Moves at @p speed_m_s for @p ticks ticks at spool @p ve_V, P_L = 0; true if the residual
+ * latched. */
+static bool residual_latches(const sdre_controller_config *cfg, double ve_V, double speed_m_s,
+                             int ticks)
+{
+    sdre_supervisor_state s;
+    sdre_measurement m;
+    bool latched = false;
+    int k;
+    sdre_supervisor_restart(&s);
+    for (k = 0; k <= ticks; ++k) {
+        set_meas(&m, speed_m_s * (double)k * cfg->tick_s, 3e6, 3e6, ve_V);
+        latched = latched || sdre_supervisor_check_residual(cfg, &m, &s) != 0u;
+    }
+    return latched;
+}
+
+static void test_residual_each_side_its_flow_gain(void **state)
+{
+    /* No mismatch or noise allowance: the interval is the model's flow speed itself,
+     * k_q (ve - v_edge) sqrt(P_s) / A_p with the side's gain and edge (closed form here). A
+     * piston moving at it never latches (a fast block and two drift blocks); one moving at
+     * the speed of the other side's gain (5 % off: 2.5e-4 m over a 20-tick block) does. */
+    sdre_controller_config cfg;
+    double v_neg, v_neg_other, v_pos, v_pos_other;
+    (void)state;
+    sdre_controller_config_default(&cfg);
+    cfg.residual_rel = 0.0;
+    cfg.residual_noise_m = 0.0;
+    cfg.residual_abs_m = 1e-4;
+    v_neg = cfg.model.flow_gain_neg * (-2.0 - cfg.model.deadband_neg_V) *
+            sqrt(cfg.model.supply_pressure_Pa) / cfg.model.piston_area_m2;
+    v_neg_other = v_neg * cfg.model.flow_gain_pos / cfg.model.flow_gain_neg;
+    v_pos = cfg.model.flow_gain_pos * (2.0 - cfg.model.deadband_pos_V) *
+            sqrt(cfg.model.supply_pressure_Pa) / cfg.model.piston_area_m2;
+    v_pos_other = v_pos * cfg.model.flow_gain_neg / cfg.model.flow_gain_pos;
+    assert_false(residual_latches(&cfg, -2.0, v_neg, 400));
+    assert_true(residual_latches(&cfg, -2.0, v_neg_other, 20));
+    assert_false(residual_latches(&cfg, 2.0, v_pos, 400));
+    assert_true(residual_latches(&cfg, 2.0, v_pos_other, 20));
+    {
+        /* With 35 % mismatch the most flow has the gain high and the band narrow,
+         * k (1 + rel) (ve - v_edge (1 - rel)) (0.35 m/s here), the least the gain low and the
+         * band wide (0.14 m/s): 1 % inside either end never latches, 5 % beyond either end
+         * latches within a 20-tick block (at least 0.05 x 0.14 m/s x 20 ms = 1.4e-4 m) */
+        const double rel = 0.35, root = sqrt(cfg.model.supply_pressure_Pa);
+        const double most = cfg.model.flow_gain_pos * (1.0 + rel) *
+                            (2.0 - cfg.model.deadband_pos_V * (1.0 - rel)) * root /
+                            cfg.model.piston_area_m2;
+        const double least = cfg.model.flow_gain_pos * (1.0 - rel) *
+                             (2.0 - cfg.model.deadband_pos_V * (1.0 + rel)) * root /
+                             cfg.model.piston_area_m2;
+        cfg.residual_rel = rel;
+        assert_false(residual_latches(&cfg, 2.0, 0.99 * most, 400));
+        assert_false(residual_latches(&cfg, 2.0, 1.01 * least, 400));
+        assert_true(residual_latches(&cfg, 2.0, 1.05 * most, 20));
+        assert_true(residual_latches(&cfg, 2.0, 0.95 * least, 20));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -423,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_null_and_non_finite_setpoints),
         cmocka_unit_test(test_approach_after_a_hold),
         cmocka_unit_test(test_residual_without_headroom),
+        cmocka_unit_test(test_residual_each_side_its_flow_gain),
         cmocka_unit_test(test_outputs_without_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

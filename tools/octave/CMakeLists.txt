@@ -16,12 +16,13 @@ endif()
 # independent. host_sim is read after tools/: set it once the whole tree is read (the target
 # names are literal: a deferred call expands variables in the top directory's scope).
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL set_target_properties
-  sdre_core sdre_tools_csv sdre_tools_cli sdre_host_sim sdre_sil_tool
-  PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  sdre_core sdre_protocol sdre_excitation sdre_tools_csv sdre_tools_cli sdre_host_sim
+  sdre_sil_tool PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(_out ${CMAKE_BINARY_DIR}/octave)
 # Link order of the static libraries: users before what they use.
-set(_libs sdre_sil_tool sdre_host_sim sdre_tools_cli sdre_tools_csv sdre_core)
+set(_libs sdre_sil_tool sdre_host_sim sdre_tools_cli sdre_tools_csv sdre_protocol sdre_excitation
+          sdre_core)
 set(_lib_files "")
 foreach(lib ${_libs})
   list(APPEND _lib_files $<TARGET_FILE:${lib}>)

@@ -12,10 +12,13 @@ cache misses: every 32-byte instruction line the region fetches (exact, from the
 data line it could touch (an upper bound from the sizes of the data involved) pays --miss-penalty
 cycles once.
 
-Cap bounds (rows marked "bound"): the tick at the structured route's sweep cap, warm solve and
-cold restart both running out, is composed from the costliest measured tick of the mode plus the
-sweeps it did not run, each at the measured cost of one sweep with every root pending (probes
-of sdre_poly_roots from a cold start with 0..3 sweeps), plus one more start.
+Cap bounds (rows marked "bound"): the tick at the structured route's per-tick sweep budget
+(SDRE_STRUCTURED_TICK_SWEEPS, the law's cap) is composed from the costliest measured solved tick
+of the mode plus the sweeps it did not run up to the budget, each at the measured cost of one
+sweep with every root pending (probes of sdre_poly_roots from a cold start with 0..3 sweeps),
+plus one cold start.
+Data lines of a structured-route tick count the controller without the generic route's
+workspace (sdre_generic_ws), which that route never addresses; generic-route ticks count all of it.
 """
 import argparse
 import collections
@@ -208,11 +211,11 @@ def parse_records(path):
     return records, sizes
 
 
-def max_sweeps_from_header(path):
+def tick_sweeps_from_header(path):
     with open(path) as f:
-        m = re.search(r'#define\s+SDRE_STRUCTURED_MAX_SWEEPS\s+(\d+)u?', f.read())
+        m = re.search(r'#define\s+SDRE_STRUCTURED_TICK_SWEEPS\s+(\d+)u?', f.read())
     if not m:
-        sys.exit(f'wcet_analyze: SDRE_STRUCTURED_MAX_SWEEPS not found in {path}')
+        sys.exit(f'wcet_analyze: SDRE_STRUCTURED_TICK_SWEEPS not found in {path}')
     return int(m.group(1))
 
 
@@ -258,10 +261,14 @@ def main():
     library_bytes = member_data_bytes(args.size, args.nm, args.archives, executed)
     data_bytes = sizes.get('controller', 0) + sizes.get('report', 0) + \
         sizes.get('io', 0) + library_bytes
+    structured_bytes = data_bytes - sizes.get('controller', 0) + \
+        sizes.get('structured_controller', sizes.get('controller', 0))
+    generic_regions = {id(reg) for rec, reg in zip(records, regions) if 'generic' in rec['label']}
 
     def data_lines(reg):
         # the static data and constants, plus the stack the region used and its caller's frame
-        return -(-(data_bytes + reg.stack_max + args.caller_frame_bytes) // LINE_BYTES)
+        static = data_bytes if id(reg) in generic_regions else structured_bytes
+        return -(-(static + reg.stack_max + args.caller_frame_bytes) // LINE_BYTES)
 
     def total(reg):
         return reg.cycles + (len(reg.lines) + data_lines(reg)) * args.miss_penalty
@@ -285,8 +292,8 @@ def main():
                         f'{rec_w.get("gain", "?")}, {rec_w.get("sweeps", "?")} sweeps)',
                         reg_w.instructions, total(reg_w)))
 
-    # Cap bound of the structured route, per mode.
-    cap = max_sweeps_from_header(args.gain_header)
+    # Cap bound of the structured route, per mode: the law's per-tick sweep budget.
+    cap = tick_sweeps_from_header(args.gain_header)
     if len(probes) >= 2:
         probe_cost = [(int(rec['sweeps']), reg) for rec, reg in probes]
         probe_cost.sort(key=lambda p: p[0])
@@ -303,16 +310,23 @@ def main():
                 continue
             rec_b, reg_b = max(structured, key=lambda it: total(it[1]))
             done = int(rec_b['sweeps'])
-            extra = 2 * cap - done
-            cycles = total(reg_b) + extra * sweep_cycles + start_reg.cycles
+            extra = max(cap - done, 0)
+            # instruction lines: every line any tick of the mode or the cold start fetched (a
+            # tick at the budget runs paths, such as the held gain, the costliest tick did not)
+            lines = set(start_reg.lines)
+            for _, reg in items:
+                lines |= reg.lines
+            cycles = reg_b.cycles + (len(lines) + data_lines(reg_b)) * args.miss_penalty + \
+                extra * sweep_cycles + start_reg.cycles
             instructions = reg_b.instructions + extra * sweep_instr + start_reg.instructions
-            rows.append(row(f'{group}: bound, warm and cold solve at the cap ({cap} + {cap} '
-                            f'sweeps)', instructions, cycles))
+            rows.append(row(f'{group}: bound, cold start and the tick budget of {cap} sweeps',
+                            instructions, cycles))
 
     width = max(len(r[0]) for r in rows)
     print(f'Cycles: latency sum without overlap + {args.miss_penalty} cycles per cache line '
-          f'missed: every instruction line fetched, and as data lines {data_bytes} bytes of '
-          f'data and constants plus the stack the tick used')
+          f'missed: every instruction line fetched, and as data lines {structured_bytes} '
+          f'bytes ({data_bytes} on the generic route) of data and constants plus the stack '
+          f'the tick used')
     print(f'{"case":<{width}}  {"instructions":>12}  {"cycles":>9}  {"us":>8}  {"% frame":>7}')
     for name, instructions, cycles, us, pct in rows:
         print(f'{name:<{width}}  {instructions:>12}  {cycles:>9}  {us:>8.1f}  {pct:>7.2f}')
@@ -330,7 +344,15 @@ def main():
             print(f'  instruction lines {len(reg_w.lines)}, data lines (bound) {data_lines(reg_w)}'
                   f' (stack {reg_w.stack_max} bytes)')
 
-    worst = max(rows, key=lambda r: r[2] if not r[0].startswith('probe') else -1)
+    # The bound is the structured route's, the controller's default and the board's route; the
+    # generic route (cfg.method = SDRE_METHOD_GENERIC, a reference route) is reported as measured.
+    generic = [r for r in rows if 'generic' in r[0]]
+    if generic:
+        g = max(generic, key=lambda r: r[2])
+        print(f'generic route, measured, not in the bound: {g[2]} cycles, {g[4]:.2f} % of the '
+              f'1 ms frame')
+    worst = max(rows, key=lambda r: r[2] if not r[0].startswith('probe') and
+                'generic' not in r[0] else -1)
     print(f'worst tick: {worst[2]} cycles, {worst[3]:.1f} us at 1 GHz, '
           f'{worst[4]:.2f} % of the 1 ms frame')
     return 0 if worst[4] <= args.budget_pct else 1

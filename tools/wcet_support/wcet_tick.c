@@ -288,7 +288,11 @@ static int replay(const char *path)
     hal.ops = &buffer_ops;
     hal.ctx = &buffer;
     /* what a tick's data can span, for the analyzer's cache-line bound */
-    printf("sizes,controller=%u,report=%u,io=%u\n", (unsigned)sizeof(sdre_controller),
+    /* structured_controller: without the generic route's workspace, which a tick of the
+     * structured route never addresses (sdre_gain_sdc() hands it ws->structured only) */
+    printf("sizes,controller=%u,structured_controller=%u,report=%u,io=%u\n",
+           (unsigned)sizeof(sdre_controller),
+           (unsigned)(sizeof(sdre_controller) - sizeof(sdre_generic_ws)),
            (unsigned)sizeof(sdre_tick_report),
            (unsigned)(sizeof(buffer) + sizeof(hal) + sizeof(sdre_setpoint)));
     for (i = 0; i < record_count; ++i) {

@@ -1,0 +1,541 @@
+/* Cycle analysis of isolator loops (sdre_sim_cycles.h) against closed forms: an elliptical
+ * (linear viscoelastic) loop, a bilinear loop, a rigid-plastic loop, each sampled coarsely and
+ * finely; a noisy loop; the collector's grouping into cycles and blocks and its JSON and CSV. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "sdre_sim_cycles.h"
+#include "sdre_sim_prng.h"
+#include "sim_test_util.h"
+
+#define PI 3.14159265358979323846
+#define MAX_N 6000u
+
+/* d = D sin(theta_i), theta_i = 2 pi (i + phase) / n: a sine cycle sampled n times. */
+static void sine_displacement(double D, size_t n, double phase, double *d)
+{
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        d[i] = D * sin(2.0 * PI * ((double)i + phase) / (double)n);
+    }
+}
+
+/* Linear viscoelastic: F = k d + c ddot, d = D sin(w t): F = k D sin + c w D cos. */
+static void ellipse(double D, double k, double cw, size_t n, double phase, double *d, double *f)
+{
+    size_t i;
+    sine_displacement(D, n, phase, d);
+    for (i = 0; i < n; ++i) {
+        const double th = 2.0 * PI * ((double)i + phase) / (double)n;
+        f[i] = k * D * sin(th) + cw * D * cos(th);
+    }
+}
+
+/* Bilinear: F = k2 d + f_h, f_h elastic-perfectly-plastic of stiffness k1 - k2 and yield force
+ * Q (the characteristic strength), stepped from sample to sample; the second cycle of two, so
+ * that the loop is the steady one. */
+static void bilinear(double D, double k1, double k2, double Q, size_t n, double *d, double *f)
+{
+    double prev = 0.0, fh = 0.0;
+    size_t pass, i;
+    sine_displacement(D, n, 0.0, d);
+    for (pass = 0; pass < 2u; ++pass) {
+        for (i = 0; i < n; ++i) {
+            fh += (k1 - k2) * (d[i] - prev);
+            fh = fmax(-Q, fmin(Q, fh));
+            prev = d[i];
+            f[i] = k2 * d[i] + fh;
+        }
+    }
+}
+
+/* Rigid-plastic with a restoring stiffness (a friction pendulum): F = k2 d + Q sgn(direction of
+ * the last motion). */
+static void rigid_plastic(double D, double k2, double Q, size_t n, double *d, double *f)
+{
+    size_t i;
+    sine_displacement(D, n, 0.0, d);
+    for (i = 0; i < n; ++i) {
+        const double last = d[(i + n - 1u) % n];
+        f[i] = k2 * d[i] + (d[i] > last ? Q : -Q);
+    }
+}
+
+static double d_buf[MAX_N], f_buf[MAX_N];
+
+/* Coarse (n = 16) and fine (n = 2000), peaks sampled: k_eff = k exactly; the trapezoids' energy
+ * of a sampled ellipse is pi c w D^2 sin(h)/h (h = 2 pi / n; the elastic part telescopes to 0);
+ * the intercepts are +/- c w D. */
+static void test_ellipse_sampled_peaks(void **state)
+{
+    static const size_t sizes[2] = {16u, 2000u};
+    const double D = 0.1, k = 1.2e6, cw = 3.0e5;
+    size_t s;
+    (void)state;
+    for (s = 0; s < 2u; ++s) {
+        const size_t n = sizes[s];
+        const double h = 2.0 * PI / (double)n;
+        const double e_exact = PI * cw * D * D;
+        sdre_sim_loop loop;
+        ellipse(D, k, cw, n, 0.0, d_buf, f_buf);
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 1u, &loop), SDRE_OK);
+        assert_near(loop.k_eff_N_m, k, 1e-9 * k);
+        assert_near(loop.d_plus_m, D, 1e-15);
+        assert_near(loop.d_minus_m, -D, 1e-15);
+        assert_near(loop.f_plus_N, k * D, 1e-9 * k * D);
+        assert_near(loop.f_minus_N, -k * D, 1e-9 * k * D);
+        assert_near(loop.energy_J, e_exact * sin(h) / h, 1e-9 * e_exact);
+        assert_near(loop.xi_eq, loop.energy_J / (2.0 * PI * k * D * D), 1e-12);
+        assert_near(loop.strength_N, cw * D, 1e-9 * cw * D);
+        if (n == 2000u) {
+            /* fine: the closed forms of the continuous loop */
+            assert_near(loop.energy_J, e_exact, 1e-5 * e_exact);
+            assert_near(loop.xi_eq, cw / (2.0 * k), 1e-5 * cw / (2.0 * k));
+        }
+    }
+}
+
+/* Peaks between samples (phase 0.3 of a step): the extreme sample sits delta = 0.3 h past the
+ * peak and its antipode, so k_eff = k - c w tan(delta) exactly, and the zero crossings are
+ * interpolated between samples. */
+static void test_ellipse_peaks_between_samples(void **state)
+{
+    static const size_t sizes[2] = {40u, 2000u};
+    const double D = 0.05, k = 8e5, cw = 2e5;
+    size_t s;
+    (void)state;
+    for (s = 0; s < 2u; ++s) {
+        const size_t n = sizes[s];
+        const double h = 2.0 * PI / (double)n;
+        sdre_sim_loop loop;
+        ellipse(D, k, cw, n, 0.3, d_buf, f_buf);
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 1u, &loop), SDRE_OK);
+        /* the sample nearest pi/2 is at i = n/4 - 1 + 0.3 ... or n/4 + 0.3: the one nearer */
+        {
+            const double delta = 0.3 * h;
+            assert_near(loop.k_eff_N_m, k - cw * tan(delta), 1e-9 * k);
+            assert_near(loop.d_plus_m, D * cos(delta), 1e-15);
+        }
+        assert_near(loop.energy_J, PI * cw * D * D * sin(h) / h, 1e-9 * PI * cw * D * D);
+        /* linear interpolation across a crossing: error at most c w D (1 - cos h) */
+        assert_near(loop.strength_N, cw * D, cw * D * (1.0 - cos(h)) + 1e-9);
+    }
+}
+
+/* Bilinear: k_eff = k2 + Q/D, E = 4 Q (D - d_y) with d_y = Q/(k1 - k2), intercept Q. The
+ * trapezoids cut the two yield corners that fall between samples: each by at most
+ * (k1 - k2) dd^2 / 8, dd the longest step (D sin h). */
+static void test_bilinear(void **state)
+{
+    static const size_t sizes[2] = {40u, 4000u};
+    const double D = 0.1, k1 = 1.0e7, k2 = 1.0e6, Q = 4.0e4;
+    const double dy = Q / (k1 - k2);
+    size_t s;
+    (void)state;
+    for (s = 0; s < 2u; ++s) {
+        const size_t n = sizes[s];
+        const double h = 2.0 * PI / (double)n;
+        const double dd = D * sin(h);
+        sdre_sim_loop loop;
+        bilinear(D, k1, k2, Q, n, d_buf, f_buf);
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 1u, &loop), SDRE_OK);
+        assert_near(loop.k_eff_N_m, k2 + Q / D, 1e-9 * k2);
+        assert_near(loop.f_plus_N, k2 * D + Q, 1e-6);
+        assert_near(loop.energy_J, 4.0 * Q * (D - dy), (k1 - k2) * dd * dd / 4.0 + 1e-9);
+        assert_near(loop.strength_N, Q, 1e-6);
+        assert_near(loop.xi_eq, 4.0 * Q * (D - dy) / (2.0 * PI * (k2 + Q / D) * D * D),
+                    ((k1 - k2) * dd * dd / 4.0) / (2.0 * PI * (k2 + Q / D) * D * D) + 1e-12);
+    }
+}
+
+/* Rigid-plastic: k_eff = k2 + Q/D, intercept Q; the trapezoids join each reversal's two
+ * branches by a chord, so the sum is exactly Q (4 D - 2 D (1 - cos h)) (the step after each
+ * peak carries no area), which tends to 4 Q D. */
+static void test_rigid_plastic(void **state)
+{
+    static const size_t sizes[2] = {20u, 4000u};
+    const double D = 0.2, k2 = 2.5e5, Q = 3.0e4;
+    size_t s;
+    (void)state;
+    for (s = 0; s < 2u; ++s) {
+        const size_t n = sizes[s];
+        const double h = 2.0 * PI / (double)n;
+        sdre_sim_loop loop;
+        rigid_plastic(D, k2, Q, n, d_buf, f_buf);
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 1u, &loop), SDRE_OK);
+        assert_near(loop.k_eff_N_m, k2 + Q / D, 1e-9 * k2);
+        assert_near(loop.energy_J, Q * (4.0 * D - 2.0 * D * (1.0 - cos(h))), 1e-9 * Q * D);
+        assert_near(loop.strength_N, Q, 1e-6);
+        if (n == 4000u) {
+            assert_near(loop.energy_J, 4.0 * Q * D, 1e-5 * 4.0 * Q * D);
+            assert_near(loop.xi_eq, 2.0 * Q / (PI * (k2 * D + Q)), 1e-5);
+        }
+    }
+}
+
+/* Averaging at the extremes takes the approach (the loading branch): on the bilinear loop the 3
+ * samples ending at the peak lie on F = k2 d + Q, so F+ = k2 dbar + Q with dbar their mean
+ * displacement; the departing samples (unloading at k1) would give a much lower force. */
+static void test_extreme_window_takes_the_approach(void **state)
+{
+    const size_t n = 400u;
+    const double D = 0.1, k1 = 1.0e8, k2 = 1.0e6, Q = 4.0e4;
+    double dbar = 0.0;
+    size_t j;
+    sdre_sim_loop loop;
+    (void)state;
+    bilinear(D, k1, k2, Q, n, d_buf, f_buf);
+    for (j = 0; j < 3u; ++j) {
+        dbar += d_buf[n / 4u - j] / 3.0;
+    }
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 3u, &loop), SDRE_OK);
+    assert_near(loop.d_plus_m, dbar, 1e-15);
+    assert_near(loop.f_plus_N, k2 * dbar + Q, 1e-6);
+    assert_near(loop.d_minus_m, -dbar, 1e-15);
+    assert_near(loop.k_eff_N_m, k2 + Q / dbar, 1e-9 * k2);
+}
+
+/* The window wraps round the closed loop: a cycle that starts at its peak (cosine) gives the
+ * same figures as the sine cycle it is a rotation of. */
+static void test_extreme_window_wraps(void **state)
+{
+    const size_t n = 400u;
+    static double d2[400], f2[400];
+    sdre_sim_loop a, b;
+    size_t i;
+    (void)state;
+    bilinear(0.1, 1.0e8, 1.0e6, 4.0e4, n, d_buf, f_buf);
+    for (i = 0; i < n; ++i) {
+        d2[i] = d_buf[(i + n / 4u) % n]; /* starts at the peak sample */
+        f2[i] = f_buf[(i + n / 4u) % n];
+    }
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, 5u, &a), SDRE_OK);
+    assert_int_equal(sdre_sim_loop_analyze(d2, f2, n, 5u, &b), SDRE_OK);
+    assert_near(b.f_plus_N, a.f_plus_N, 1e-6);
+    assert_near(b.k_eff_N_m, a.k_eff_N_m, 1e-6);
+    assert_near(b.energy_J, a.energy_J, 1e-6);
+    assert_near(b.strength_N, a.strength_N, 1e-6);
+}
+
+/* Noise of the rig's sensors (position 40 um, force 500 N one sigma, the chamber pressures' 1 bar
+ * datasheet uncertainty as 3 sigma on both chambers) on a 0.1 m, xi = 0.15 loop at 1 kHz over 2
+ * s, with sdre-sil's averaging at the extremes (1 % of the cycle: 20 samples): against the same
+ * analysis of the noiseless loop, k_eff within 1 %, E within 0.5 %, xi within 1.5 %, the
+ * intercept within 4 % (a single crossing's force noise is 1.7 % of it); eight seeds; the
+ * same with 5 samples. */
+static void test_noise_robustness(void **state)
+{
+    const size_t n = 2000u;
+    const size_t w_sil = (size_t)(SDRE_SIM_CYCLES_EXTREME_FRACTION * (double)n + 0.5);
+    const size_t windows[2] = {w_sil, 5u};
+    size_t iw;
+    const double D = 0.1, k = 1.0e6, xi = 0.15;
+    const double cw = 2.0 * xi * k;
+    (void)state;
+    assert_int_equal(w_sil, 20);
+    for (iw = 0; iw < 2u; ++iw) {
+    const size_t w = windows[iw];
+    sdre_sim_loop clean;
+    uint64_t seed;
+    ellipse(D, k, cw, n, 0.25, d_buf, f_buf);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, w, &clean), SDRE_OK);
+    for (seed = 1u; seed <= 8u; ++seed) {
+        sdre_sim_prng g;
+        sdre_sim_loop loop;
+        size_t i;
+        sdre_sim_prng_seed(&g, seed);
+        ellipse(D, k, cw, n, 0.25, d_buf, f_buf);
+        for (i = 0; i < n; ++i) {
+            d_buf[i] += 4e-5 * sdre_sim_prng_normal(&g);
+            f_buf[i] += 500.0 * sdre_sim_prng_normal(&g);
+        }
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, w, &loop), SDRE_OK);
+        assert_near(loop.k_eff_N_m, clean.k_eff_N_m, 0.01 * clean.k_eff_N_m);
+        assert_near(loop.energy_J, PI * cw * D * D, 0.005 * PI * cw * D * D);
+        assert_near(loop.xi_eq, clean.xi_eq, 0.015 * clean.xi_eq);
+        assert_near(loop.strength_N, cw * D, 0.04 * cw * D);
+    }
+    }
+}
+
+/* Where the force moves fast with time at the extreme (here the viscous part, c w D = 30 % of
+ * k D), a noisy position must not move the averaged samples: with the position's noise alone
+ * (40 um) k_eff stays within 0.3 % of the noiseless loop's over 40 seeds (0.15 % worst), which
+ * the search for the extreme on the smoothed displacement achieves (the raw noisy maximum:
+ * 0.74 %). */
+static void test_noisy_position_extreme(void **state)
+{
+    const size_t n = 2000u, w = 20u;
+    sdre_sim_loop clean;
+    uint64_t seed;
+    (void)state;
+    ellipse(0.1, 1e6, 3e5, n, 0.25, d_buf, f_buf);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, w, &clean), SDRE_OK);
+    for (seed = 1u; seed <= 40u; ++seed) {
+        sdre_sim_prng g;
+        sdre_sim_loop loop;
+        size_t i;
+        sdre_sim_prng_seed(&g, seed);
+        ellipse(0.1, 1e6, 3e5, n, 0.25, d_buf, f_buf);
+        for (i = 0; i < n; ++i) {
+            d_buf[i] += 4e-5 * sdre_sim_prng_normal(&g);
+        }
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, n, w, &loop), SDRE_OK);
+        assert_near(loop.k_eff_N_m, clean.k_eff_N_m, 0.003 * clean.k_eff_N_m);
+    }
+}
+
+/* The collector averages its fraction of each cycle's samples: 1 % of 2000 is 20, of 400 is 4,
+ * of 40 rounds to 0 and is taken as 1; the figures equal sdre_sim_loop_analyze()'s with that
+ * count. */
+static void test_collector_extreme_fraction(void **state)
+{
+    static const size_t sizes[3] = {2000u, 400u, 40u};
+    static const size_t expected_w[3] = {20u, 4u, 1u};
+    size_t s;
+    (void)state;
+    for (s = 0; s < 3u; ++s) {
+        sdre_sim_cycles c;
+        sdre_sim_loop direct;
+        size_t i;
+        sdre_sim_cycles_init(&c, SDRE_SIM_CYCLES_EXTREME_FRACTION);
+        bilinear(0.1, 1.0e7, 1.0e6, 4.0e4, sizes[s], d_buf, f_buf);
+        for (i = 0; i < sizes[s]; ++i) {
+            sdre_sim_cycle_sample smp;
+            smp.time_s = 0.001 * (double)i;
+            smp.block = 0;
+            smp.cycle = 1;
+            smp.full_cycle = true;
+            smp.position_m = d_buf[i];
+            smp.force_N = f_buf[i];
+            smp.true_position_m = d_buf[i];
+            smp.true_force_N = f_buf[i];
+            assert_true(sdre_sim_cycles_add(&c, &smp));
+        }
+        sdre_sim_cycles_finish(&c);
+        assert_int_equal(c.result_count, 1);
+        assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, sizes[s], expected_w[s], &direct),
+                         SDRE_OK);
+        assert_near(c.results[0].measured.f_plus_N, direct.f_plus_N, 0.0);
+        assert_near(c.results[0].truth.d_minus_m, direct.d_minus_m, 0.0);
+        assert_near(c.results[0].measured.k_eff_N_m, direct.k_eff_N_m, 0.0);
+        sdre_sim_cycles_free(&c);
+    }
+}
+
+static void test_invalid_loops(void **state)
+{
+    sdre_sim_loop loop;
+    (void)state;
+    ellipse(0.1, 1e6, 1e5, 16u, 0.0, d_buf, f_buf);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_loop_analyze(NULL, f_buf, 16u, 1u, &loop), SDRE_INVALID_INPUT);
+    assert_true(isnan(loop.k_eff_N_m) && isnan(loop.energy_J) && isnan(loop.strength_N));
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, NULL, 16u, 1u, &loop), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 3u, 1u, &loop), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 0u, &loop), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 5u, &loop), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 4u, &loop), SDRE_OK);
+    f_buf[7] = (double)NAN;
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, &loop), SDRE_INVALID_INPUT);
+    assert_true(isnan(loop.k_eff_N_m) && isnan(loop.xi_eq) && isnan(loop.d_plus_m));
+    ellipse(0.1, 1e6, 1e5, 16u, 0.0, d_buf, f_buf);
+    d_buf[3] = (double)INFINITY;
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, &loop), SDRE_INVALID_INPUT);
+    /* no displacement range */
+    memset(d_buf, 0, 16u * sizeof(double));
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, &loop), SDRE_INVALID_INPUT);
+    /* a loop that never crosses zero has no intercept; one with no force has no xi */
+    ellipse(0.1, 1e6, 1e5, 16u, 0.0, d_buf, f_buf);
+    {
+        size_t i;
+        for (i = 0; i < 16u; ++i) {
+            d_buf[i] += 0.2;
+        }
+    }
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, &loop), SDRE_OK);
+    assert_true(isnan(loop.strength_N));
+    assert_near(loop.k_eff_N_m, 1e6, 1e-3);
+    memset(f_buf, 0, 16u * sizeof(double));
+    assert_int_equal(sdre_sim_loop_analyze(d_buf, f_buf, 16u, 1u, &loop), SDRE_OK);
+    assert_true(isnan(loop.xi_eq));
+    assert_near(loop.k_eff_N_m, 0.0, 0.0);
+}
+
+/* Feed the collector one cycle of n samples: measured force = scale x the true one. */
+static void feed_cycle(sdre_sim_cycles *c, int32_t block, int32_t cycle, bool full, double k,
+                       double scale, size_t n, double *t)
+{
+    size_t i;
+    ellipse(0.05, k, 1e5, n, 0.0, d_buf, f_buf);
+    for (i = 0; i < n; ++i) {
+        sdre_sim_cycle_sample s;
+        s.time_s = *t;
+        s.block = block;
+        s.cycle = cycle;
+        s.full_cycle = full;
+        s.position_m = d_buf[i];
+        s.force_N = scale * f_buf[i];
+        s.true_position_m = d_buf[i];
+        s.true_force_N = f_buf[i];
+        assert_true(sdre_sim_cycles_add(c, &s));
+        *t += 0.001;
+    }
+}
+
+/* Outside-protocol ticks, a ramp-in cycle, two full cycles of block 0 (k 1e6 and 1.1e6), three of
+ * block 1 (the third one 5000 samples, beyond the first buffer), a ramp-out: five full cycles
+ * analysed in order; block means and variations; measured force 2 % high. */
+static void test_collector_groups_cycles(void **state)
+{
+    sdre_sim_cycles c;
+    double t = 0.0;
+    (void)state;
+    sdre_sim_cycles_init(&c, 0.0);
+    feed_cycle(&c, -1, -1, false, 1e6, 1.0, 100u, &t);
+    feed_cycle(&c, 0, 0, false, 1e6, 1.0, 200u, &t);
+    feed_cycle(&c, 0, 1, true, 1.0e6, 1.02, 400u, &t);
+    feed_cycle(&c, 0, 2, true, 1.1e6, 1.02, 400u, &t);
+    feed_cycle(&c, 1, 0, true, 2.0e6, 1.02, 800u, &t);
+    feed_cycle(&c, 1, 1, true, 2.0e6, 1.02, 800u, &t);
+    feed_cycle(&c, 1, 2, true, 2.0e6, 1.02, 5000u, &t);
+    feed_cycle(&c, 1, 3, false, 2.0e6, 1.02, 200u, &t);
+    feed_cycle(&c, -1, -1, false, 2.0e6, 1.0, 100u, &t);
+    sdre_sim_cycles_finish(&c);
+    assert_false(c.out_of_memory);
+    assert_int_equal(c.result_count, 5);
+    assert_int_equal(c.results[0].block, 0);
+    assert_int_equal(c.results[0].cycle, 1);
+    assert_int_equal(c.results[0].samples, 400);
+    assert_near(c.results[0].start_s, 0.300, 1e-9);
+    assert_near(c.results[0].end_s, 0.699, 1e-9);
+    assert_int_equal(c.results[1].cycle, 2);
+    assert_int_equal(c.results[2].block, 1);
+    assert_int_equal(c.results[2].cycle, 0);
+    assert_int_equal(c.results[4].samples, 5000);
+    assert_int_equal(c.results[4].status, SDRE_OK);
+    assert_near(c.results[1].truth.k_eff_N_m, 1.1e6, 1e-3);
+    assert_near(c.results[1].measured.k_eff_N_m, 1.122e6, 1e-3);
+    assert_int_equal(c.block_count, 2);
+    assert_int_equal(c.blocks[0].block, 0);
+    assert_int_equal(c.blocks[0].cycles, 2);
+    assert_near(c.blocks[0].amplitude_m, 0.05, 1e-12);
+    assert_near(c.blocks[0].k_eff_true_N_m.mean, 1.05e6, 1e-3);
+    assert_near(c.blocks[0].k_eff_true_N_m.variation, 0.1 / 1.05, 1e-9);
+    assert_near(c.blocks[0].k_eff_N_m.mean, 1.02 * 1.05e6, 1e-3);
+    assert_near(c.blocks[0].max_k_eff_difference, 0.02, 1e-9);
+    assert_near(c.blocks[0].energy_true_J.mean, PI * 1e5 * 0.05 * 0.05 * sin(2.0 * PI / 400.0) /
+                                                    (2.0 * PI / 400.0),
+                1e-6);
+    assert_int_equal(c.blocks[1].block, 1);
+    assert_int_equal(c.blocks[1].cycles, 3);
+    assert_near(c.blocks[1].k_eff_true_N_m.variation, 0.0, 1e-9);
+    assert_near(c.blocks[1].xi_eq_true.mean, 1e5 / (2.0 * 2.0e6), 1e-4);
+    /* xi = E/(2 pi k d^2) is unchanged by a force scale */
+    assert_near(c.blocks[1].max_xi_eq_difference, 0.0, 1e-9);
+    assert_near(c.blocks[1].strength_N.mean, 1.02 * 1e5 * 0.05, 1e-6);
+    sdre_sim_cycles_free(&c);
+    assert_int_equal(c.result_count, 0);
+    assert_null(c.results);
+}
+
+/* A cycle too short to analyse is listed with its status and left out of its block's summary. */
+static void test_collector_short_cycle(void **state)
+{
+    sdre_sim_cycles c;
+    double t = 0.0;
+    (void)state;
+    sdre_sim_cycles_init(&c, 0.0);
+    feed_cycle(&c, 2, 0, true, 1e6, 1.0, 3u, &t);
+    feed_cycle(&c, 2, 1, true, 1e6, 1.0, 100u, &t);
+    sdre_sim_cycles_finish(&c);
+    assert_int_equal(c.result_count, 2);
+    assert_int_equal(c.results[0].status, SDRE_INVALID_INPUT);
+    assert_int_equal(c.results[1].status, SDRE_OK);
+    assert_int_equal(c.block_count, 1);
+    assert_int_equal(c.blocks[0].cycles, 1);
+    sdre_sim_cycles_free(&c);
+}
+
+static char *read_all(FILE *f)
+{
+    long len;
+    char *text;
+    fflush(f);
+    len = ftell(f);
+    text = (char *)malloc((size_t)len + 1u);
+    rewind(f);
+    assert_int_equal(fread(text, 1, (size_t)len, f), (size_t)len);
+    text[len] = '\0';
+    return text;
+}
+
+static void test_json_and_csv(void **state)
+{
+    sdre_sim_cycles c;
+    double t = 0.0;
+    FILE *f;
+    char *text;
+    (void)state;
+    sdre_sim_cycles_init(&c, 0.0);
+    sdre_sim_cycles_finish(&c);
+    f = tmpfile();
+    assert_non_null(f);
+    sdre_sim_cycles_write_json(f, &c);
+    text = read_all(f);
+    assert_string_equal(text, "  \"cycles\": [],\n  \"blocks\": []");
+    free(text);
+    fclose(f);
+
+    feed_cycle(&c, 0, 1, true, 1.0e6, 1.0, 400u, &t);
+    feed_cycle(&c, 0, 2, true, 1.0e6, 1.0, 400u, &t);
+    sdre_sim_cycles_finish(&c);
+    f = tmpfile();
+    sdre_sim_cycles_write_json(f, &c);
+    text = read_all(f);
+    assert_non_null(strstr(text, "\"cycles\": [\n    {\"block\": 0, \"cycle\": 1, \"samples\": 400,"));
+    assert_non_null(strstr(text, "\"k_eff_N_m\": 1000000, \"k_eff_true_N_m\": 1000000,"));
+    assert_non_null(strstr(text, "\"status\": \"ok\"},\n    {\"block\": 0, \"cycle\": 2,"));
+    assert_non_null(strstr(text, "\"blocks\": [\n    {\"block\": 0, \"cycles\": 2,"));
+    assert_non_null(strstr(text, "\"k_eff_mean_N_m\": 1000000, \"k_eff_variation\": 0,"));
+    assert_non_null(strstr(text, "\"max_k_eff_difference\": 0, \"max_xi_eq_difference\": 0}\n  ]"));
+    free(text);
+    fclose(f);
+
+    f = tmpfile();
+    sdre_sim_cycles_write_csv(f, &c);
+    text = read_all(f);
+    assert_non_null(strstr(text, "block,cycle,samples,start_s,end_s,k_eff_N_m,k_eff_true_N_m,"
+                                 "xi_eq,xi_eq_true,energy_J,energy_true_J,d_plus_m,d_minus_m,"
+                                 "f_plus_N,f_minus_N,strength_N,"));
+    assert_non_null(strstr(text, ",status\n0,1,400,0,0.399,1000000,1000000,"));
+    assert_non_null(strstr(text, ",ok\n0,2,400,0.4,"));
+    free(text);
+    fclose(f);
+    sdre_sim_cycles_free(&c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ellipse_sampled_peaks),
+        cmocka_unit_test(test_ellipse_peaks_between_samples),
+        cmocka_unit_test(test_bilinear),
+        cmocka_unit_test(test_rigid_plastic),
+        cmocka_unit_test(test_extreme_window_takes_the_approach),
+        cmocka_unit_test(test_extreme_window_wraps),
+        cmocka_unit_test(test_noise_robustness),
+        cmocka_unit_test(test_noisy_position_extreme),
+        cmocka_unit_test(test_collector_extreme_fraction),
+        cmocka_unit_test(test_invalid_loops),
+        cmocka_unit_test(test_collector_groups_cycles),
+        cmocka_unit_test(test_collector_short_cycle),
+        cmocka_unit_test(test_json_and_csv),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
