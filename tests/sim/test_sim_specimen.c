@@ -292,7 +292,7 @@ static void test_plant_refuses_bad_specimen(void **state)
     cfg.specimen = lrb(1.0);
     assert_true(sdre_sim_plant_init(&p, &cfg, 0.0));
     assert_near(p.specimen_z, 0.0, 0.0);
-    cfg.specimen.bw_eta = NAN;
+    cfg.specimen.bw_eta = (double)NAN;
     assert_false(sdre_sim_plant_init(&p, &cfg, 0.0));
 }
 

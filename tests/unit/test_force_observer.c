@@ -184,7 +184,7 @@ static void test_inverse_with_specimen(void **state)
     ASSERT_CLOSE(loaded.load_pressure_rate[1], plain.load_pressure_rate[1], 1e-12, 1.0);
     /* the pressure drop across the valve is smaller: more opening for the same flow */
     assert_true(loaded.state[SDRE_X_VE] > plain.state[SDRE_X_VE]);
-    bad[3] = NAN;
+    bad[3] = (double)NAN;
     assert_int_equal(sdre_inverse_compute_loaded(&p, NULL, &ref, bad, &loaded),
                      SDRE_INVERSE_INVALID_INPUT);
     assert_true(loaded.state[SDRE_X_PL] == 0.0 && loaded.state[SDRE_X_Y] == 0.01);
@@ -200,7 +200,7 @@ static void test_demand_with_specimen(void **state)
     const double x[SDRE_MODEL_N] = {0.05, 0.01, 1e5, 0.0, 1.0};
     const double force[2] = {4000.0, 0.0};
     const double ramp[2] = {4000.0, 1e5};
-    const double bad[2] = {NAN, 0.0};
+    const double bad[2] = {(double)NAN, 0.0};
     sdre_demand plain, loaded;
     (void)state;
     sdre_controller_config_default(&cfg);
@@ -244,7 +244,7 @@ static void test_controller_config(void **state)
     assert_int_equal(sdre_controller_init(&c, &cfg), SDRE_INVALID_INPUT);
     cfg.force_observer_hz = 150.0;
     assert_int_equal(sdre_controller_init(&c, &cfg), SDRE_OK);
-    cfg.force_observer_stick_m_s = NAN;
+    cfg.force_observer_stick_m_s = (double)NAN;
     assert_int_equal(sdre_controller_init(&c, &cfg), SDRE_INVALID_INPUT);
 }
 

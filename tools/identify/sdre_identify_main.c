@@ -115,7 +115,7 @@ static void read_log(const char *path, log_data *log)
             }
         }
         for (c = 0; c < COL_COUNT; ++c) {
-            double v;
+            double v = (double)NAN; /* fail_input() exits; NaN would fail the next check too */
             if (index[c] >= nf || !sdre_csv_parse_double(fields[index[c]], &v)) {
                 fail_input(path, "column '%s' missing or not a number in line %zu",
                            k_column[c], row);
