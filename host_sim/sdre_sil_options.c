@@ -313,14 +313,20 @@ static sdre_sil_option_status set_substeps(sdre_sil_options *o, const char *v, c
     return SDRE_SIL_OPTION_SET;
 }
 
+/* "on" or "off" into *out; false (and *out untouched) for anything else. */
+static bool parse_on_off(const char *v, bool *out)
+{
+    if (strcmp(v, "on") == 0 || strcmp(v, "off") == 0) {
+        *out = v[1] == 'n';
+        return true;
+    }
+    return false;
+}
+
 static sdre_sil_option_status set_noise(sdre_sil_options *o, const char *v, char *message,
                                         size_t message_len)
 {
-    if (strcmp(v, "on") == 0) {
-        o->sil.rig.noise = true;
-    } else if (strcmp(v, "off") == 0) {
-        o->sil.rig.noise = false;
-    } else {
+    if (!parse_on_off(v, &o->sil.rig.noise)) {
         REFUSE("--noise takes on or off");
     }
     return SDRE_SIL_OPTION_SET;
@@ -329,11 +335,7 @@ static sdre_sil_option_status set_noise(sdre_sil_options *o, const char *v, char
 static sdre_sil_option_status set_force_observer(sdre_sil_options *o, const char *v,
                                                  char *message, size_t message_len)
 {
-    if (strcmp(v, "on") == 0) {
-        o->sil.controller.force_observer = true;
-    } else if (strcmp(v, "off") == 0) {
-        o->sil.controller.force_observer = false;
-    } else {
+    if (!parse_on_off(v, &o->sil.controller.force_observer)) {
         REFUSE("--force-observer takes on or off");
     }
     return SDRE_SIL_OPTION_SET;

@@ -242,13 +242,15 @@ typedef struct fit {
     double corr_samples; /* residual correlation time (samples) the covariance includes */
 } fit;
 
+static double residual_stats(const double *X, const double *y, size_t n, size_t p,
+                             size_t corr_lag, fit *out);
+
 static bool lsq(const double *X, const double *y, size_t n, size_t p, size_t corr_lag, fit *out)
 {
     double *A = (double *)xmalloc(n * p * sizeof(double));
     double *b = (double *)xmalloc(n * sizeof(double));
-    double *e = (double *)xmalloc(n * sizeof(double));
     double rinv[MAX_P * MAX_P];
-    double rss = 0.0, tss = 0.0, mean = 0.0, tau = 1.0, e0 = 0.0;
+    double rss;
     size_t i, j, l;
     lapack_int info;
     memcpy(A, X, n * p * sizeof(double));
@@ -258,37 +260,12 @@ static bool lsq(const double *X, const double *y, size_t n, size_t p, size_t cor
     if (info != 0) {
         free(A);
         free(b);
-        free(e);
         return false; /* info > 0: X does not have full rank */
     }
     out->p = p;
     out->n = n;
     memcpy(out->theta, b, p * sizeof(double));
-    for (i = 0; i < n; ++i) {
-        double model = 0.0;
-        for (j = 0; j < p; ++j) {
-            model += X[j * n + i] * out->theta[j];
-        }
-        e[i] = y[i] - model;
-        rss += e[i] * e[i];
-        mean += y[i];
-    }
-    mean /= (double)n;
-    for (i = 0; i < n; ++i) {
-        tss += (y[i] - mean) * (y[i] - mean);
-    }
-    /* correlation time: 1 + 2 sum of the residual's autocorrelation over the kernel's reach */
-    e0 = rss;
-    for (l = 1; l <= corr_lag && l < n; ++l) {
-        double s = 0.0;
-        for (i = 0; i + l < n; ++i) {
-            s += e[i] * e[i + l];
-        }
-        tau += 2.0 * s / e0;
-    }
-    if (!(tau >= 1.0)) {
-        tau = 1.0;
-    }
+    rss = residual_stats(X, y, n, p, corr_lag, out);
     /* (R^T R)^-1 = R^-1 R^-T from dgels' R (upper triangle of A) */
     memset(rinv, 0, sizeof rinv);
     for (j = 0; j < p; ++j) {
@@ -300,7 +277,6 @@ static bool lsq(const double *X, const double *y, size_t n, size_t p, size_t cor
     if (info != 0) {
         free(A);
         free(b);
-        free(e);
         return false;
     }
     for (i = 0; i < p; ++i) {
@@ -309,15 +285,11 @@ static bool lsq(const double *X, const double *y, size_t n, size_t p, size_t cor
             for (l = 0; l < p; ++l) {
                 s += rinv[l * p + i] * rinv[l * p + j];
             }
-            out->cov[j * p + i] = s * rss / (double)(n - p) * tau;
+            out->cov[j * p + i] = s * rss / (double)(n - p) * out->corr_samples;
         }
     }
-    out->rms_residual = sqrt(rss / (double)n);
-    out->r2 = tss > 0.0 ? 1.0 - rss / tss : 0.0;
-    out->corr_samples = tau;
     free(A);
     free(b);
-    free(e);
     return true;
 }
 
