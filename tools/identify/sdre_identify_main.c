@@ -1126,6 +1126,21 @@ static void bad_option(const char *what, const char *value)
     exit(EXIT_BAD_INPUT);
 }
 
+/* The log's columns and the two kernels, freed before main returns. */
+static void release(log_data *log, kernel *k, kernel *k_flow)
+{
+    size_t c, d;
+    for (c = 0; c < COL_COUNT; ++c) {
+        free(log->col[c]);
+    }
+    for (d = 0; d < 3; ++d) {
+        free(k->g[d]);
+        free(k_flow->g[d]);
+    }
+    free(k->zoh);
+    free(k_flow->zoh);
+}
+
 int main(int argc, char **argv)
 {
     const char *path = NULL, *report = NULL, *fit_path = NULL, *format = "params";
@@ -1233,23 +1248,27 @@ int main(int argc, char **argv)
         csv = fopen(fit_path, "w");
         if (csv == NULL) {
             fprintf(stderr, "sdre-identify: cannot write %s: %s\n", fit_path, strerror(errno));
+            release(&log, &k, &k_flow);
             return 1;
         }
     }
     validate(&log, &k, &kn, &r, &v, csv);
     if (csv != NULL && fclose(csv) != 0) {
         fprintf(stderr, "sdre-identify: write error on %s\n", fit_path);
+        release(&log, &k, &k_flow);
         return 1;
     }
     if (report != NULL) {
         FILE *f = fopen(report, "w");
         if (f == NULL) {
             fprintf(stderr, "sdre-identify: cannot write %s: %s\n", report, strerror(errno));
+            release(&log, &k, &k_flow);
             return 1;
         }
         print_json(f, path, &log, sigma_t, flow_sigma_t, &kn, &r, &v);
         if (fclose(f) != 0) {
             fprintf(stderr, "sdre-identify: write error on %s\n", report);
+            release(&log, &k, &k_flow);
             return 1;
         }
     }
@@ -1260,5 +1279,6 @@ int main(int argc, char **argv)
     } else {
         print_params(stdout, &r);
     }
+    release(&log, &k, &k_flow);
     return 0;
 }
