@@ -84,7 +84,7 @@ typedef struct sdre_excitation {
     sdre_excitation_phase phase;
     uint32_t segment;       /**< current segment; on abort the one that was running */
     double segment_start_s; /**< its start time (s) */
-    uint32_t abort_reason;  /**< SDRE_EXCITATION_* bits of the abort (0 otherwise) */
+    uint32_t abort_reason;  /**< SDRE_EXCITATION_* bits: why the profile ended early (0 otherwise) */
     sdre_setpoint sp;       /**< the last setpoint handed out */
 } sdre_excitation;
 
