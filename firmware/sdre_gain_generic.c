@@ -1,15 +1,14 @@
 /* Generic single-input SDRE gain: eigenvalues of the Hamiltonian (eq. 19) by balancing,
- * Hessenberg reduction and Francis QR, Newton refinement of the n stable ones on the return
- * difference, pole placement to them, and Newton steps on the Riccati equation from the placed
- * gain (kept only when verified better; see newton_refine()).
+ * Hessenberg reduction and Francis QR, pole placement to the n stable ones, and Newton
+ * (Kleinman) steps on the Riccati equation from the placed gain (kept only when verified
+ * better; see newton_refine()).
  *
- * Why the refinement: near a dead-band edge the hydraulic H has an eigenvalue pair of 1e-8
+ * Why the Riccati steps: near a dead-band edge the hydraulic H has an eigenvalue pair of 1e-8
  * beside entries of 1e10; any dense 2n x 2n method (LAPACK's included) gets it to about 1 %,
- * which puts the same error on K. The return difference is evaluated from A, B, Q themselves
- * with n x n solves, and there the pair is well determined: 1.5e-2 -> 4e-8 on that row. */
+ * which puts the same error on the placed K. That K still stabilizes (every placed pole is
+ * stable), and from a stabilizing gain the Newton steps converge to the Riccati solution, whose
+ * accuracy does not depend on how well QR resolved the pair: 1.5e-2 -> 1e-13 on that row. */
 #include "sdre_gain.h"
-#include "sdre_sqrt.h"
-#include "sdre_complex_ops.h"
 #include "sdre_gain_internal.h"
 
 #include <float.h>
@@ -17,154 +16,6 @@
 #include <string.h>
 
 #define Q_SYMMETRY_TOL 1e-12    /* |Q_ij - Q_ji| relative to max |Q| */
-#define REFINE_STEPS 4u          /* Newton steps per pole; two usually suffice */
-#define REFINE_MAX_MOVE 0.05     /* a refined pole may move by at most 5 % of its magnitude */
-#define REFINE_BELOW 1e-4        /* refine poles smaller than this times ||H_bal||_F */
-
-/* LU with partial pivoting of sign * s I - A (complex s), then solves. n <= SDRE_MAX_N. */
-typedef struct {
-    sdre_complex lu[SDRE_MAX_N * SDRE_MAX_N];
-    size_t perm[SDRE_MAX_N];
-    size_t n;
-} complex_lu;
-
-static bool lu_factor(complex_lu *f, size_t n, const double *A, sdre_complex s)
-{
-    size_t i, j, k;
-    f->n = n;
-    for (i = 0; i < n; ++i) {
-        f->perm[i] = i;
-        for (j = 0; j < n; ++j) {
-            f->lu[i * n + j] = cx(-A[i * n + j] + (i == j ? s.re : 0.0), i == j ? s.im : 0.0);
-        }
-    }
-    for (k = 0; k < n; ++k) {
-        size_t p = k;
-        double best = fabs(f->lu[k * n + k].re) + fabs(f->lu[k * n + k].im);
-        for (i = k + 1; i < n; ++i) {
-            double v = fabs(f->lu[i * n + k].re) + fabs(f->lu[i * n + k].im);
-            if (v > best) {
-                best = v;
-                p = i;
-            }
-        }
-        if (best == 0.0) {
-            return false;
-        }
-        if (p != k) {
-            size_t t = f->perm[k];
-            f->perm[k] = f->perm[p];
-            f->perm[p] = t;
-            for (j = 0; j < n; ++j) {
-                sdre_complex tmp = f->lu[k * n + j];
-                f->lu[k * n + j] = f->lu[p * n + j];
-                f->lu[p * n + j] = tmp;
-            }
-        }
-        for (i = k + 1; i < n; ++i) {
-            sdre_complex m = cx_div(f->lu[i * n + k], f->lu[k * n + k]);
-            f->lu[i * n + k] = m;
-            for (j = k + 1; j < n; ++j) {
-                f->lu[i * n + j] = cx_sub(f->lu[i * n + j], cx_mul(m, f->lu[k * n + j]));
-            }
-        }
-    }
-    return true;
-}
-
-static void lu_solve(const complex_lu *f, const sdre_complex *b, sdre_complex *x)
-{
-    const size_t n = f->n;
-    sdre_complex y[SDRE_MAX_N];
-    size_t i, j;
-    for (i = 0; i < n; ++i) {
-        sdre_complex v = b[f->perm[i]];
-        for (j = 0; j < i; ++j) {
-            v = cx_sub(v, cx_mul(f->lu[i * n + j], y[j]));
-        }
-        y[i] = v;
-    }
-    i = n;
-    while (i > 0u) {
-        sdre_complex v;
-        --i;
-        /* cppcheck-suppress uninitvar ; y[0 .. n-1] were all written by the forward loop */
-        v = y[i];
-        for (j = i + 1; j < n; ++j) {
-            v = cx_sub(v, cx_mul(f->lu[i * n + j], x[j]));
-        }
-        x[i] = cx_div(v, f->lu[i * n + i]);
-    }
-}
-
-/* Return difference phi(s) = r + G(-s)^T Q G(s), G(s) = (sI - A)^-1 B, and its derivative.
- * Its zeros are the eigenvalues of H; evaluated from A, B, Q directly it keeps the accuracy
- * that the dense 2n x 2n Hamiltonian loses for poles near an almost uncontrollable mode. */
-static bool return_difference(size_t n, const double *A, const double *B, const double *Q,
-                              double r, sdre_complex s, sdre_complex *phi, sdre_complex *dphi)
-{
-    complex_lu fp, fm;
-    sdre_complex b[SDRE_MAX_N], g[SDRE_MAX_N], dg[SDRE_MAX_N], h[SDRE_MAX_N], dh[SDRE_MAX_N];
-    sdre_complex v = cx(r, 0.0), dv = cx(0.0, 0.0);
-    size_t i, j;
-    for (i = 0; i < SDRE_MAX_N; ++i) { /* the whole array: compilers cannot see n >= 1 */
-        b[i] = cx(i < n ? B[i] : 0.0, 0.0);
-    }
-    if (!lu_factor(&fp, n, A, s) || !lu_factor(&fm, n, A, cx(-s.re, -s.im))) {
-        return false;
-    }
-    lu_solve(&fp, b, g);  /* G(s) */
-    lu_solve(&fp, g, dg); /* -G'(s) */
-    lu_solve(&fm, b, h);  /* G(-s) */
-    lu_solve(&fm, h, dh); /* d/ds G(-s) */
-    for (i = 0; i < n; ++i) {
-        for (j = 0; j < n; ++j) {
-            const double qij = Q[i * n + j];
-            if (qij != 0.0) {
-                v = cx_add(v, cx_scale(cx_mul(h[i], g[j]), qij));
-                dv = cx_add(dv, cx_scale(cx_sub(cx_mul(dh[i], g[j]), cx_mul(h[i], dg[j])), qij));
-            }
-        }
-    }
-    *phi = v;
-    *dphi = dv;
-    return isfinite(v.re) && isfinite(v.im) && isfinite(dv.re) && isfinite(dv.im);
-}
-
-/* Newton on the return difference from the QR eigenvalue; kept only if it stays close, stable
- * and lowers |phi|. Real poles stay real. */
-static sdre_complex refine_pole(size_t n, const double *A, const double *B, const double *Q,
-                                double r, sdre_complex s0)
-{
-    sdre_complex s = s0, phi, dphi, phi0;
-    unsigned step;
-    const bool real = s0.im == 0.0;
-    if (!return_difference(n, A, B, Q, r, s0, &phi0, &dphi)) {
-        return s0;
-    }
-    phi = phi0;
-    for (step = 0; step < REFINE_STEPS; ++step) {
-        sdre_complex delta = cx_div(phi, dphi);
-        if (real) {
-            delta.im = 0.0;
-        }
-        if (!isfinite(delta.re) || !isfinite(delta.im)) {
-            return s0;
-        }
-        s = cx_sub(s, delta);
-        if (cx_abs(delta) <= 4.0 * DBL_EPSILON * cx_abs(s)) {
-            break;
-        }
-        if (!return_difference(n, A, B, Q, r, s, &phi, &dphi)) {
-            return s0;
-        }
-    }
-    if (!(s.re < 0.0) || !(cx_abs(cx_sub(s, s0)) <= REFINE_MAX_MOVE * cx_abs(s0)) ||
-        !(cx_abs(phi) <= cx_abs(phi0))) {
-        return s0;
-    }
-    return s;
-}
 
 static bool all_finite(const double *v, size_t count)
 {
@@ -220,11 +71,6 @@ static sdre_status hamiltonian_eigenvalues(size_t n, const double *A, const doub
         }
     }
     sdre_balance(m, m, ws->h, ws->scale);
-    ws->h_norm = 0.0;
-    for (i = 0; i < m * m; ++i) {
-        ws->h_norm += ws->h[i] * ws->h[i];
-    }
-    ws->h_norm = sdre_sqrt(ws->h_norm);
     sdre_hessenberg(m, m, ws->h);
     return sdre_hqr(m, m, ws->h, ws->eig);
 }
@@ -512,21 +358,6 @@ sdre_status sdre_gain_generic_tol(size_t n, const double *A, const double *B, co
     }
     if (count != n) {
         return SDRE_NOT_STABILIZABLE;
-    }
-    /* QR resolves an eigenvalue to about eps ||H_bal|| (for a modest condition number): refine
-     * those for which that is not already far below 1e-10 relative. Each Newton step costs two
-     * complex n x n LU factorisations, so the well-resolved majority is left alone. */
-    for (i = 0; i < n; ++i) {
-        const bool pair = ws->poles[i].im != 0.0 && i + 1 < n;
-        if (cx_abs(ws->poles[i]) < REFINE_BELOW * ws->h_norm) {
-            ws->poles[i] = refine_pole(n, A, B, Q, r, ws->poles[i]);
-            if (pair) { /* the partner is the conjugate */
-                ws->poles[i + 1] = cx(ws->poles[i].re, -ws->poles[i].im);
-            }
-        }
-        if (pair) {
-            ++i;
-        }
     }
     {
         const sdre_status placed =

@@ -6,11 +6,10 @@
  *
  * Two routes:
  *  - sdre_gain_generic(): any single-input system with n <= SDRE_MAX_N: balancing, Hessenberg,
- *    Francis QR on H, selection of the stable eigenvalues, Newton refinement of each on the
- *    return difference r + G(-s)^T Q G(s) (evaluated from A, B, Q, so poles next to an almost
- *    uncontrollable mode keep their digits), pole placement, then at most four Newton
- *    (Kleinman) steps on the Riccati equation from the placed gain, kept only when they converge
- *    (a nearly uncontrollable mode makes the placed gain ill-conditioned, the Riccati gain not).
+ *    Francis QR on H, selection of the stable eigenvalues, pole placement, then at most four
+ *    Newton (Kleinman) steps on the Riccati equation from the placed gain, kept only when they
+ *    converge (poles QR resolves poorly, next to a dead-band edge or an almost uncontrollable
+ *    mode, make the placed gain inaccurate or ill-conditioned; the Riccati gain is neither).
  *  - sdre_gain_structured(): the hydraulic model's sparsity: the characteristic polynomial of H
  *    in closed form (a quintic in w = s^2), its roots by Aberth-Ehrlich, and a closed-form
  *    placement. The default for the hydraulic model; about 20x cheaper.
@@ -103,7 +102,6 @@ typedef struct sdre_newton_ws {
 typedef struct sdre_generic_ws {
     double h[SDRE_LINALG_MAX_N * SDRE_LINALG_MAX_N]; /**< Hamiltonian, then its Schur-like form */
     double scale[SDRE_LINALG_MAX_N];                 /**< balancing diagonal */
-    double h_norm;                                   /**< Frobenius norm of the balanced H */
     sdre_complex eig[SDRE_LINALG_MAX_N];             /**< all 2n eigenvalues of H */
     sdre_complex poles[SDRE_MAX_N];                  /**< the n stable ones, of the last solve */
     sdre_newton_ws newton;                           /**< scratch of the Newton refinement */

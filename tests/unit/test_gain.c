@@ -97,8 +97,9 @@ static void test_warm_equals_cold(void **state)
 static void test_generic_near_dead_band_edge(void **state)
 {
     /* ve = vep (1 + 1e-9): H has an eigenvalue pair of 1e-7 beside entries of 1e10. QR alone
-     * gets that pair to about 1 %; the return-difference refinement must bring the generic gain
-     * to the structured one (accurate to 1e-13 there, see the golden test). */
+     * gets that pair to about 1 % (so does the placed gain); the Newton (Kleinman) steps must
+     * bring the generic gain to the structured one (accurate to 1e-13 there, see the golden
+     * test). Measured 5e-15. */
     static sdre_gain_ws ws;
     sdre_model_params p;
     const double x[5] = {0.1, 0.0, 0.0, 0.0, 0.43000000043000003};
@@ -108,7 +109,7 @@ static void test_generic_near_dead_band_edge(void **state)
     sdre_gain_ws_init(&ws);
     assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_STRUCTURED, &ws, Ks), SDRE_OK);
     assert_int_equal(sdre_gain_hydraulic(&p, x, 1e6, 1.0, SDRE_METHOD_GENERIC, &ws, Kg), SDRE_OK);
-    assert_true(sdre_reference_error(Kg, Ks) <= 1e-6);
+    assert_true(sdre_reference_error(Kg, Ks) <= 1e-10);
 }
 
 static void test_structured_statuses(void **state)
