@@ -50,10 +50,11 @@ typedef enum sdre_gain_method {
  *  that makes the tick's worst case finite (docs/wcet.md). */
 #define SDRE_STRUCTURED_MAX_SWEEPS 60u
 /** Aberth sweeps one controller tick may run (sdre_law_compute() sets it as
- *  sdre_structured_ws::sweep_budget): the cap that bounds the tick (docs/wcet.md). The solved
- *  ticks of every closed loop of the tests needed at most 4 (docs/wcet.md has the histogram);
- *  one more is the margin. */
-#define SDRE_STRUCTURED_TICK_SWEEPS 5u
+ *  sdre_structured_ws::sweep_budget): the cap that bounds the tick (docs/wcet.md). Of the
+ *  758,000 solved ticks of every closed loop of the tests, 1,807 needed 3 sweeps and 2 needed 4
+ *  (docs/wcet.md has the histogram), the rest 1 or 2: the few that need more hold the gain one
+ *  tick and finish on the next. A cold start (the Newton polygon) may take a few ticks. */
+#define SDRE_STRUCTURED_TICK_SWEEPS 3u
 /** Budgeted calls in a row an unfinished solve is carried over before the next call starts cold
  *  again (SDRE_STRUCTURED_TICK_SWEEPS times this many sweeps from one start). */
 #define SDRE_STRUCTURED_MAX_CARRIES 8u

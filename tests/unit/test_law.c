@@ -54,15 +54,28 @@ static void test_fresh_gain(void **state)
     static sdre_gain_ws ws;
     sdre_law_output out;
     double K[SDRE_MODEL_N], u = 0.0;
+    unsigned ticks;
     size_t i;
-    assert_int_equal(sdre_law_compute(&f->cfg, x, &f->demand, k_held, &f->ws, &out), 0u);
+    /* From a cold workspace the solve may take more than one tick's sweeps: until it is done
+     * the law holds the gain it was given. */
+    for (ticks = 0; ticks <= SDRE_STRUCTURED_MAX_CARRIES; ++ticks) {
+        assert_int_equal(sdre_law_compute(&f->cfg, x, &f->demand, k_held, &f->ws, &out), 0u);
+        if (out.gain_status == SDRE_OK) {
+            break;
+        }
+        assert_int_equal(out.gain_status, SDRE_NO_CONVERGENCE);
+        assert_memory_equal(out.gain, k_held, sizeof out.gain);
+    }
     assert_int_equal(out.gain_status, SDRE_OK);
-    /* the SDRE gain of that state, as the gain module's own entry point gives it */
+    /* the SDRE gain of that state, as the gain module's own entry point gives it (a solve
+     * spread over ticks takes another path to the same roots: equal to rounding) */
     sdre_gain_ws_init(&ws);
     assert_int_equal(sdre_gain_hydraulic(&f->cfg.model, x, f->cfg.q, f->cfg.r,
                                          SDRE_METHOD_STRUCTURED, &ws, K),
                      SDRE_OK);
-    assert_memory_equal(out.gain, K, sizeof K);
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ASSERT_CLOSE(out.gain[i], K[i], 1e-12, 0.0);
+    }
     ASSERT_CLOSE(out.gain[SDRE_X_Y], sqrt(f->cfg.q / f->cfg.r), 1e-9, 0.0); /* K_y = sqrt(q/r) */
     for (i = 0; i < SDRE_MODEL_N; ++i) u -= K[i] * (x[i] - f->demand.x_d[i]);
     ASSERT_CLOSE(out.u_unlimited_V, u, 1e-12, 1e-12);
