@@ -56,10 +56,12 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     }
     f->last_time_s = time_s;
     f->steps++;
+    f->last_step_had_setpoint = sp != NULL;
     if (sp != NULL) {
         f->setpoints_given++;
         f->last_setpoint = *sp;
     }
+    f->offset_at_step_V = c->command_offset_V;
 
     memset(&in, 0, sizeof in);
     f->last_read_status = hal->ops->read_inputs(hal->ctx, &in);
@@ -91,11 +93,24 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     if (report != NULL) {
         memset(report, 0, sizeof *report);
         report->time_s = time_s;
+        report->position_m = 0.02 * in.position_V;
+        report->pressure_a_Pa = 4e6 * in.pressure_a_V;
+        report->pressure_b_Pa = 4e6 * in.pressure_b_V;
+        report->spool_V = in.spool_V;
+        memcpy(report->state, f->report_state, sizeof report->state);
         report->u_V = out.valve_V;
         report->faults = c->faults_latched;
         report->outcome = c->faults_latched ? SDRE_TICK_SAFE : SDRE_TICK_CONTROL;
     }
     return c->faults_latched ? SDRE_TICK_SAFE : SDRE_TICK_CONTROL;
+}
+
+bool sdre_controller_set_command_offset(sdre_controller *c, double offset_V)
+{
+    fake_controller.offset_calls++;
+    fake_controller.last_offset_V = offset_V;
+    c->command_offset_V = offset_V;
+    return true;
 }
 
 bool sdre_controller_clear_faults(sdre_controller *c)

@@ -3,6 +3,8 @@
  * @brief Stand-in for sdre_controller.c in the DS1103 program tests: follows the contract of
  *        sdre_controller.h (HAL error or overrun, E-stop, injected faults latch; a latched fault
  *        commands valve_safe_V; E-stop also drops the enable) and records what it was given.
+ *        Its report carries the readings calibrated as the default rig's (0.02 m/V,
+ *        4e6 Pa/V, 1 V/V) and the estimated state the test sets.
  */
 #ifndef SDRE_FAKE_CONTROLLER_H
 #define SDRE_FAKE_CONTROLLER_H
@@ -18,6 +20,7 @@ typedef struct fake_controller_state {
     int command_enable;           /* enable while no fault is latched */
     int ignore_faults;            /* a broken controller: never commands the safe value */
     uint32_t inject_faults;       /* fault bits latched at the next step */
+    double report_state[SDRE_MODEL_N]; /* estimated state put into every report */
     /* recorded */
     unsigned long steps;
     unsigned long inits;
@@ -32,6 +35,10 @@ typedef struct fake_controller_state {
     sdre_hal_status last_write_status;
     unsigned long overrun_reads;
     sdre_hal_inputs last_inputs;
+    unsigned long offset_calls;   /* sdre_controller_set_command_offset calls */
+    double last_offset_V;         /* the offset of the last call (V) */
+    double offset_at_step_V;      /* the offset the controller held at the last step (V) */
+    int last_step_had_setpoint;   /* the last step got a setpoint (not NULL) */
 } fake_controller_state;
 
 extern fake_controller_state fake_controller;

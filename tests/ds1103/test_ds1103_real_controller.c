@@ -1,5 +1,6 @@
 /* The DS1103 program with the real sdre_controller on the RTLib1103 double: a rig at rest
- * with plausible readings, then an overrun, the E-stop and a sensor on its rail. What is
+ * with plausible readings, then an overrun, the E-stop, a sensor on its rail and the
+ * commissioning excitation (aborted by a sensor fault). What is
  * checked is the contract between port and controller, read off the double's outputs. */
 #include <math.h>
 #include <setjmp.h>
@@ -127,6 +128,80 @@ static void test_ds1103_real_sensor_on_rail(void **state)
     assert_int_equal(rtlib_double_digital_pin(0u), 1);
 }
 
+/* A commissioning excitation on the rig at rest, aborted by a sensor on its rail: the
+ * controller latches the fault, the profile ends, the offset is gone and the controller
+ * holds the measured position with the valve safe. */
+static void test_ds1103_real_excitation_aborted_by_sensor_fault(void **state)
+{
+    sdre_excitation_segment *s = &sdre_ds1103_app.excitation_cfg.segment[0];
+    unsigned long n;
+    double max_offset = 0.0;
+    (void)state;
+    run_clean_ticks(100u);
+    /* one command chirp after a 0.1 s hold */
+    memset(&sdre_ds1103_app.excitation_cfg, 0, sizeof sdre_ds1103_app.excitation_cfg);
+    sdre_ds1103_app.excitation_cfg.start_s = 0.1;
+    sdre_ds1103_app.excitation_cfg.taper_s = 0.05;
+    sdre_ds1103_app.excitation_cfg.segment_count = 1u;
+    s->kind = SDRE_EXCITATION_COMMAND_CHIRP;
+    s->duration_s = 5.0;
+    s->amplitude = 0.5;
+    s->f_start_hz = 2.0;
+    s->f_end_hz = 20.0;
+    s->max_excursion_m = 0.05;
+    s->max_speed_m_s = 0.5;
+    s->max_load_pressure_Pa = 2e7;
+    sdre_ds1103_app.excitation_on = 1;
+    for (n = 0u; n < 400u; ++n) {
+        assert_int_equal(rtlib_double_fire(1u), 1);
+        if (fabs(sdre_ds1103_app.controller.command_offset_V) > max_offset) {
+            max_offset = fabs(sdre_ds1103_app.controller.command_offset_V);
+        }
+    }
+    assert_int_equal(sdre_ds1103_app.excitation_state, SDRE_DS1103_EXCITATION_ACTIVE);
+    assert_int_equal(sdre_ds1103_app.excitation_phase, SDRE_EXCITATION_RUNNING);
+    assert_true(sdre_ds1103_app.excitation.cfg.start_s == 0.1 + 100.0 * 1e-3);
+    assert_true(max_offset > 0.1);
+    assert_true(sdre_ds1103_app.controller.command_offset_V != 0.0);
+    assert_int_equal(sdre_ds1103_app.report.faults, 0u);
+
+    rtlib_double_set_adc(1u, -1.0); /* -10 V: open wire or rail */
+    assert_int_equal(rtlib_double_fire(1u), 1);
+    assert_true((sdre_ds1103_app.report.faults & SDRE_FAULT_POSITION_SENSOR) != 0u);
+    assert_int_equal(sdre_ds1103_app.excitation_phase, SDRE_EXCITATION_ABORTED);
+    assert_true((sdre_ds1103_app.excitation_abort_reason & SDRE_EXCITATION_CONTROLLER_FAULT) !=
+                0u);
+    assert_true(sdre_ds1103_app.controller.command_offset_V == 0.0);
+    assert_true(sdre_ds1103_app.command_offset_V == 0.0);
+    assert_true(fabs(rtlib_double_dac_output(1u) - safe_unit()) <= 1e-16);
+    /* The sensor back and the faults cleared: still no offset, no setpoint. */
+    rtlib_double_set_adc(1u, 0.0);
+    sdre_ds1103_app.clear_faults_request = 1;
+    assert_int_equal(rtlib_double_fire(20u), 20);
+    assert_int_equal(sdre_ds1103_app.holding_measured, 1);
+    assert_true(sdre_ds1103_app.controller.command_offset_V == 0.0);
+    assert_int_equal(sdre_ds1103_app.excitation_phase, SDRE_EXCITATION_ABORTED);
+}
+
+/* The default profile starts on the real controller and its first segment runs. */
+static void test_ds1103_real_excitation_default_profile_starts(void **state)
+{
+    (void)state;
+    sdre_ds1103_app.excitation_on = 1;
+    assert_int_equal(rtlib_double_fire(1500u), 1500);
+    assert_int_equal(sdre_ds1103_app.excitation_state, SDRE_DS1103_EXCITATION_ACTIVE);
+    assert_int_equal(sdre_ds1103_app.excitation_init_status, SDRE_OK);
+    assert_int_equal(sdre_ds1103_app.excitation_phase, SDRE_EXCITATION_RUNNING);
+    assert_int_equal(sdre_ds1103_app.excitation_segment, 0u);
+    assert_int_equal(sdre_ds1103_app.holding_measured, 0);
+    assert_true(sdre_ds1103_app.setpoint.position_m != 0.0);
+    /* the log row is the report's readings */
+    assert_true(sdre_ds1103_app.log.time_s == 1499.0 * 1e-3);
+    assert_true(sdre_ds1103_app.log.pa_meas_Pa == sdre_ds1103_app.report.pressure_a_Pa);
+    assert_true(sdre_ds1103_app.log.u_V == sdre_ds1103_app.report.u_V);
+    assert_int_equal(rtlib_double_count(RTLIB_CALL_HOST_SERVICE), 1500u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -135,6 +210,10 @@ int main(void)
         cmocka_unit_test_setup(test_ds1103_real_overrun_timer_continues, setup_running),
         cmocka_unit_test_setup(test_ds1103_real_estop, setup_running),
         cmocka_unit_test_setup(test_ds1103_real_sensor_on_rail, setup_running),
+        cmocka_unit_test_setup(test_ds1103_real_excitation_aborted_by_sensor_fault,
+                               setup_running),
+        cmocka_unit_test_setup(test_ds1103_real_excitation_default_profile_starts,
+                               setup_running),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

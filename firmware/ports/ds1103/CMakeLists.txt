@@ -41,6 +41,8 @@ target_include_directories(sdre_port_ds1103 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${_ds1103_rtlib_includes})
 target_compile_definitions(sdre_port_ds1103 PUBLIC ${_ds1103_rtlib_defs})
 target_compile_options(sdre_port_ds1103 PRIVATE ${_ds1103_flags})
+# The program runs the commissioning excitation (sdre_excitation.h).
+target_link_libraries(sdre_port_ds1103 PUBLIC sdre_excitation)
 
 if(NOT DS1103_RTLIB_DIR AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   # The Microtec compiler is conservative: the port's own sources must also be C90 without

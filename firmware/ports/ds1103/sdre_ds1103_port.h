@@ -45,6 +45,18 @@ extern "C" {
 /** Lower end of ds1103_dac_write's range (RTLib unit). */
 #define SDRE_DS1103_DAC_MIN_UNIT (-1.0)
 
+/* ControlDesk's data capture, as dSPACE's handcoded examples do it: the tick's time stamp
+ * read right after RTLIB_SRT_ISR_BEGIN() and host service 1 called with it once the tick's
+ * values are final (the names and signatures are an assumption, docs/ds1103.md). Expanded in
+ * the program only, where brtenv.h declares them; a board build whose RTLib spells them
+ * otherwise defines these two macros on its command line. */
+#ifndef SDRE_DS1103_TIMESTAMP_READ
+#define SDRE_DS1103_TIMESTAMP_READ(stamp_ptr) ts_timestamp_read(stamp_ptr)
+#endif
+#ifndef SDRE_DS1103_HOST_SERVICE
+#define SDRE_DS1103_HOST_SERVICE(stamp_ptr) host_service(1, (stamp_ptr))
+#endif
+
 /** One analogue input: volts = offset_V + scale_V_per_unit * ds1103_adc_read_ch(channel). */
 typedef struct sdre_ds1103_adc_input {
     unsigned int channel;    /**< ADC channel 1..20 */

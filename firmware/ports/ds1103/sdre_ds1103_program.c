@@ -40,6 +40,8 @@ void sdre_ds1103_program_configure(sdre_ds1103_program *app)
     app->generator.frequency_hz = 1.0;
     app->generator.offset_m = 0.0;
     app->generator_on = 0;
+    sdre_excitation_config_default(&app->excitation_cfg);
+    app->excitation_on = 0;
 }
 
 void sdre_ds1103_program_start(void)
@@ -70,17 +72,61 @@ void sdre_ds1103_program_start(void)
 
 void sdre_ds1103_isr(void)
 {
+    ts_timestamp_type stamp;
+
     /* Counted before RTLib's overrun check, which returns from here on an overrun. */
     sdre_ds1103_port_isr_entry(&sdre_ds1103_app.port);
     RTLIB_SRT_ISR_BEGIN();
+    SDRE_DS1103_TIMESTAMP_READ(&stamp);
     sdre_ds1103_port_tick_begin(&sdre_ds1103_app.port);
     sdre_ds1103_program_tick(&sdre_ds1103_app);
+    /* Data capture samples the program's variables here, with this tick's values final. */
+    SDRE_DS1103_HOST_SERVICE(&stamp);
     RTLIB_SRT_ISR_END();
+}
+
+/* The operator asked for the excitation: start the profile in tick time, or refuse. */
+static void excitation_start(sdre_ds1103_program *app)
+{
+    sdre_excitation_config cfg;
+
+    if (app->generator_on) {
+        app->excitation_state = SDRE_DS1103_EXCITATION_GENERATOR_ON;
+        return;
+    }
+    /* start_s is relative to this tick; a negative one would pass once shifted. */
+    if (!(app->excitation_cfg.start_s >= 0.0)) {
+        app->excitation_init_status = SDRE_INVALID_INPUT;
+        app->excitation_state = SDRE_DS1103_EXCITATION_BAD_CONFIG;
+        return;
+    }
+    cfg = app->excitation_cfg;
+    cfg.start_s = cfg.start_s + app->time_s;
+    app->excitation_init_status = sdre_excitation_init(&app->excitation, &cfg);
+    if (app->excitation_init_status != SDRE_OK) {
+        app->excitation_state = SDRE_DS1103_EXCITATION_BAD_CONFIG;
+        return;
+    }
+    /* phase, segment and abort reason follow from this tick's check */
+    app->excitation_state = SDRE_DS1103_EXCITATION_ACTIVE;
+}
+
+/* The identification log's row of this tick (docs/identification.md's columns). */
+static void log_record(sdre_ds1103_program *app)
+{
+    app->log.time_s = app->report.time_s;
+    app->log.y_meas_m = app->report.position_m;
+    app->log.pa_meas_Pa = app->report.pressure_a_Pa;
+    app->log.pb_meas_Pa = app->report.pressure_b_Pa;
+    app->log.ve_meas_V = app->report.spool_V;
+    app->log.u_V = app->report.u_V;
 }
 
 void sdre_ds1103_program_tick(sdre_ds1103_program *app)
 {
     const sdre_setpoint *sp;
+    double offset_V;
+    int excitation_requested;
 
     if (app == 0) {
         return;
@@ -95,7 +141,25 @@ void sdre_ds1103_program_tick(sdre_ds1103_program *app)
     }
 
     sp = 0;
-    if (app->generator_on) {
+    offset_V = 0.0;
+    /* Read once: the host may write it at any moment. */
+    excitation_requested = app->excitation_on != 0;
+    if (!excitation_requested) {
+        app->excitation_state = SDRE_DS1103_EXCITATION_IDLE;
+    } else if (app->excitation_state == SDRE_DS1103_EXCITATION_IDLE) {
+        excitation_start(app);
+    } else {
+        /* active or refused: stays so until the operator clears excitation_on */
+    }
+    if (app->excitation_state == SDRE_DS1103_EXCITATION_ACTIVE) {
+        /* The generator's request is dropped, not kept: it must not start by itself when the
+         * operator stops the profile. */
+        app->generator_on = 0;
+        app->generator_running = 0;
+        sp = sdre_excitation_reference(&app->excitation, app->time_s, &offset_V);
+        /* for the operator: the profile's setpoint, its last one once aborted */
+        app->setpoint = app->excitation.sp;
+    } else if (app->generator_on) {
         if (!app->generator_running) {
             app->generator_start_s = app->time_s;
             app->generator_running = 1;
@@ -106,8 +170,25 @@ void sdre_ds1103_program_tick(sdre_ds1103_program *app)
         app->generator_running = 0;
     }
 
+    /* Every tick, so that no offset outlives the excitation, whatever stopped it. */
+    app->command_offset_V = offset_V;
+    (void)sdre_controller_set_command_offset(&app->controller, offset_V);
+    app->holding_measured = sp == 0;
+
     app->outcome = sdre_controller_step(&app->controller, &app->hal, app->time_s, sp,
                                         &app->report);
+
+    if (app->excitation_state == SDRE_DS1103_EXCITATION_ACTIVE) {
+        app->excitation_phase = sdre_excitation_check(&app->excitation, &app->report);
+        app->excitation_segment = app->excitation.segment;
+        app->excitation_abort_reason = app->excitation.abort_reason;
+        if (app->excitation_phase == SDRE_EXCITATION_ABORTED) {
+            /* A fault or a limit ended it: the offset goes now, not at the next tick. */
+            app->command_offset_V = 0.0;
+            (void)sdre_controller_set_command_offset(&app->controller, 0.0);
+        }
+    }
+    log_record(app);
 
     /* An overrun after this tick's write left the command at the output: replace it. */
     if (sdre_ds1103_port_overrun_check(&app->port)) {

@@ -7,8 +7,20 @@
  *   start:   configuration (controller defaults + rig calibration, board layout),
  *            sdre_ds1103_port_init (DAC latched, valve safe and disabled), sdre_controller_init,
  *            RTLIB_SRT_START(1e-3, sdre_ds1103_isr)
- *   ISR:     RTLIB_SRT_ISR_BEGIN(); time = tick * 1e-3; setpoint; sdre_controller_step;
- *            RTLIB_SRT_ISR_END();
+ *   ISR:     RTLIB_SRT_ISR_BEGIN(); time stamp; time = tick * 1e-3; setpoint and command
+ *            offset (excitation, generator or hold); sdre_controller_step; excitation check;
+ *            log record; host service (data capture); RTLIB_SRT_ISR_END();
+ *
+ * Excitation (sdre_excitation.h, docs/ds1103.md "Commissioning"): the operator sets
+ * excitation_on; at the next tick the profile excitation_cfg starts, its start_s counted from
+ * that tick. Each tick while it is active: sdre_excitation_reference(), the command offset to
+ * the controller, the step (no setpoint once aborted: hold the measured position),
+ * sdre_excitation_check(). Done, it holds y0; aborted, the measured position; both with no
+ * offset, until the operator clears excitation_on. Clearing it stops the profile at once
+ * (offset 0, hold the measured position). Excitation and sine generator exclude each other: the
+ * excitation is refused while generator_on is set, and while the excitation is active the
+ * program drops generator_on (so the generator does not start by itself when it stops).
+ * Outside an active excitation every tick hands the controller an offset of 0.
  *
  * Time comes from a tick counter (an integer-valued double, exact to 2^53 ticks), never from a
  * sum of periods, so it does not drift and every tick's time is exactly tick * 1e-3 s.
@@ -25,6 +37,7 @@
 
 #include "sdre_controller.h"
 #include "sdre_ds1103_port.h"
+#include "sdre_excitation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -42,6 +55,28 @@ typedef enum sdre_ds1103_program_state {
                                                 no initial gain; valve safe, SRT not started */
     SDRE_DS1103_OVERRUN = 4                /**< an overrun was latched; valve safe, disabled */
 } sdre_ds1103_program_state;
+
+/** Where the operator's excitation request is. */
+typedef enum sdre_ds1103_excitation_state {
+    SDRE_DS1103_EXCITATION_IDLE = 0,        /**< excitation_on clear: nothing runs */
+    SDRE_DS1103_EXCITATION_ACTIVE = 1,      /**< started; excitation_phase says where it is
+                                                 (once done or aborted it holds) */
+    SDRE_DS1103_EXCITATION_BAD_CONFIG = 2,  /**< refused: excitation_cfg rejected
+                                                 (excitation_init_status); nothing runs */
+    SDRE_DS1103_EXCITATION_GENERATOR_ON = 3 /**< refused: generator_on was set; the generator
+                                                 goes on */
+} sdre_ds1103_excitation_state;
+
+/** One row of the identification log, filled every tick from the tick report. The field
+ *  names are the CSV columns sdre-identify reads (docs/identification.md). */
+typedef struct sdre_ds1103_log_record {
+    double time_s;     /**< tick time (s) */
+    double y_meas_m;   /**< calibrated position (m) */
+    double pa_meas_Pa; /**< calibrated chamber A pressure (Pa) */
+    double pb_meas_Pa; /**< calibrated chamber B pressure (Pa) */
+    double ve_meas_V;  /**< calibrated spool reading (V) */
+    double u_V;        /**< command written this tick (V) */
+} sdre_ds1103_log_record;
 
 /** Everything the program owns. One static instance, sdre_ds1103_app: the SRT interrupt takes
  *  no argument. (The no-mutable-globals rule is the core's; board ports are exempt.) Fields
@@ -61,6 +96,24 @@ typedef struct sdre_ds1103_program {
     double generator_start_s;              /**< tick time at which the generator started (s) */
     volatile int clear_faults_request;     /**< operator: nonzero clears latched faults at the
                                                 start of the next tick */
+    sdre_excitation_config excitation_cfg; /**< operator: the identification profile
+                                                (sdre_excitation_config_default()); its start_s
+                                                counts from the tick that starts it (s, >= 0);
+                                                read when it starts */
+    volatile int excitation_on;            /**< operator: nonzero starts the profile (refused
+                                                while generator_on is set); zero stops it */
+    sdre_ds1103_excitation_state excitation_state;
+    sdre_status excitation_init_status;    /**< sdre_excitation_init's result at the last start
+                                                (SDRE_INVALID_INPUT also for start_s < 0) */
+    sdre_excitation excitation;            /**< the profile's state, in tick time */
+    sdre_excitation_phase excitation_phase; /**< after the last active tick */
+    uint32_t excitation_segment;           /**< segment of the last active tick */
+    uint32_t excitation_abort_reason;      /**< SDRE_EXCITATION_* bits; 0 unless aborted */
+    double command_offset_V;               /**< offset the controller holds after the last tick
+                                                (V); 0 but in an active excitation */
+    int holding_measured;                  /**< the last tick gave no setpoint: the controller
+                                                held the measured position */
+    sdre_ds1103_log_record log;            /**< the last tick's row of the identification log */
     double tick_index;                     /**< ticks begun: an integer-valued double */
     double time_s;                         /**< time of the last tick (s) = tick * 1e-3 */
     sdre_setpoint setpoint;                /**< setpoint of the last tick */
@@ -81,7 +134,8 @@ extern sdre_ds1103_program sdre_ds1103_app;
 void sdre_ds1103_rig_calibration(sdre_controller_config *cfg);
 
 /** @brief Fill @p app's configurations: controller defaults + rig calibration, board layout
- *         defaults with the controller's safe valve value, generator 0.04 m at 1 Hz, off. */
+ *         defaults with the controller's safe valve value, generator 0.04 m at 1 Hz, off,
+ *         excitation sdre_excitation_config_default(), off. */
 void sdre_ds1103_program_configure(sdre_ds1103_program *app);
 
 /**
@@ -91,7 +145,8 @@ void sdre_ds1103_program_configure(sdre_ds1103_program *app);
  */
 void sdre_ds1103_program_start(void);
 
-/** @brief The SRT interrupt service routine (RTLIB_SRT_START(1e-3, sdre_ds1103_isr)). */
+/** @brief The SRT interrupt service routine (RTLIB_SRT_START(1e-3, sdre_ds1103_isr)); ends
+ *         each tick with the data-capture service (SDRE_DS1103_HOST_SERVICE). */
 void sdre_ds1103_isr(void);
 
 /** @brief Body of one tick, between the overrun check and RTLIB_SRT_ISR_END(). */

@@ -18,6 +18,8 @@
  * - ds1103_bit_io_init(mask): bit g makes group g (bits 8g..8g+7) an output; writes 0.
  * - RTLIB_SRT_ISR_BEGIN(): a timer interrupt that arrives while the previous tick runs is an
  *   overrun: the timer interrupt is disabled, and the nested entry returns at once.
+ * - ts_timestamp_read(ts): the time of the interrupt being served, (interrupts - 1) x period;
+ *   host_service(nr, ts): ControlDesk's data capture, recorded with nr and the time in ts.
  */
 #ifndef RTLIB1103_DOUBLE_BRTENV_H
 #define RTLIB1103_DOUBLE_BRTENV_H
@@ -61,6 +63,16 @@ void ds1103_bit_io_write(UInt32 value);
 void ds1103_bit_io_set(UInt32 mask);
 void ds1103_bit_io_clear(UInt32 mask);
 UInt32 ds1103_bit_io_read(void);
+
+/* Time stamps and the host service, as dSPACE's handcoded examples use them:
+ *   ts_timestamp_type ts; ts_timestamp_read(&ts); ... host_service(1, &ts); */
+typedef struct ts_timestamp_type {
+    UInt32 mat;   /* whole seconds */
+    UInt32 fract; /* fraction of a second, in units of 2^-32 s */
+} ts_timestamp_type;
+typedef ts_timestamp_type *ts_timestamp_ptr_type;
+void ts_timestamp_read(ts_timestamp_ptr_type ts);
+void host_service(Int32 service_number, ts_timestamp_ptr_type ts);
 
 /* What the environment macros expand to in the double. */
 void rtlib_double_init(void);

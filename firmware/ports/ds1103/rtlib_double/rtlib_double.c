@@ -47,7 +47,7 @@ static const char *const call_names[RTLIB_CALL_KIND_COUNT] = {
     "ds1103_dac_init", "ds1103_dac_write", "ds1103_dac_strobe", "ds1103_bit_io_init",
     "ds1103_bit_io_write", "ds1103_bit_io_set", "ds1103_bit_io_clear", "ds1103_bit_io_read",
     "RTLIB_SRT_START", "RTLIB_SRT_ISR_BEGIN", "RTLIB_SRT_ISR_BEGIN(overrun)",
-    "RTLIB_SRT_ISR_END", "RTLIB_BACKGROUND_SERVICE"};
+    "RTLIB_SRT_ISR_END", "RTLIB_BACKGROUND_SERVICE", "ts_timestamp_read", "host_service"};
 
 static void deliver_interrupt(void)
 {
@@ -275,6 +275,30 @@ void rtlib_double_background_service(void)
     if (sim.background_hook != NULL) {
         sim.background_hook(sim.background_passes);
     }
+}
+
+/* ---- brtenv.h: time stamps and the host service ---- */
+
+#define STAMP_FRACTION_UNITS 4294967296.0 /* 2^32 */
+
+void ts_timestamp_read(ts_timestamp_ptr_type ts)
+{
+    double t = sim.interrupts > 0u ? (double)(sim.interrupts - 1u) * sim.period_s : 0.0;
+    double whole = (double)(unsigned long)t;
+    if (ts != NULL) {
+        ts->mat = (UInt32)whole;
+        ts->fract = (UInt32)((t - whole) * STAMP_FRACTION_UNITS);
+    }
+    record(RTLIB_CALL_TIMESTAMP_READ, 0u, t);
+}
+
+void host_service(Int32 service_number, ts_timestamp_ptr_type ts)
+{
+    double t = -1.0; /* no stamp */
+    if (ts != NULL) {
+        t = (double)ts->mat + (double)ts->fract / STAMP_FRACTION_UNITS;
+    }
+    record(RTLIB_CALL_HOST_SERVICE, (unsigned long)service_number, t);
 }
 
 /* ---- brtenv.h: I/O ---- */

@@ -34,6 +34,8 @@ typedef enum rtlib_double_call {
     RTLIB_CALL_ISR_OVERRUN,   /**< a nested entry was turned away */
     RTLIB_CALL_ISR_END,
     RTLIB_CALL_BACKGROUND,
+    RTLIB_CALL_TIMESTAMP_READ, /**< value: the time stamp returned (s) */
+    RTLIB_CALL_HOST_SERVICE,   /**< arg: service number, value: time of its stamp (s) */
     RTLIB_CALL_KIND_COUNT
 } rtlib_double_call;
 
