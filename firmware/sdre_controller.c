@@ -273,6 +273,17 @@ bool sdre_controller_reset(sdre_controller *c, uint32_t *remaining)
 
 /* The report, filled once from the stages' results. A tick that ended safe (law NULL) reports
  * the state and gain it started from, so it still logs meaningful values. */
+/* A state-sized copy by elements: a memcpy call costs more than the 40 bytes (docs/wcet.md).
+ * Written out, because compilers turn a copy loop back into a memcpy call. */
+static void copy_state(double dst[SDRE_MODEL_N], const double src[SDRE_MODEL_N])
+{
+    dst[0] = src[0];
+    dst[1] = src[1];
+    dst[2] = src[2];
+    dst[3] = src[3];
+    dst[4] = src[4];
+}
+
 static void fill_report(sdre_tick_report *report, const sdre_controller *c, double time_s,
                         const sdre_measurement *meas, const double x[SDRE_MODEL_N],
                         const sdre_demand *demand, const sdre_law_output *law,
@@ -284,16 +295,16 @@ static void fill_report(sdre_tick_report *report, const sdre_controller *c, doub
     report->pressure_a_Pa = meas->pressure_a_Pa;
     report->pressure_b_Pa = meas->pressure_b_Pa;
     report->spool_V = meas->spool_V;
-    (void)memcpy(report->reference, demand->x_d, sizeof report->reference);
+    copy_state(report->reference, demand->x_d);
     if (law != NULL) {
-        (void)memcpy(report->state, x, sizeof report->state);
-        (void)memcpy(report->gain, law->gain, sizeof report->gain);
+        copy_state(report->state, x);
+        copy_state(report->gain, law->gain);
         report->u_unlimited_V = law->u_unlimited_V;
         report->gain_status = law->gain_status;
         report->saturated = law->saturated;
     } else {
-        (void)memcpy(report->state, c->state, sizeof report->state);
-        (void)memcpy(report->gain, c->gain, sizeof report->gain);
+        copy_state(report->state, c->state);
+        copy_state(report->gain, c->gain);
         report->u_unlimited_V = out->valve_V;
         report->gain_status = SDRE_NOT_STABILIZABLE;
         report->saturated = false;
@@ -438,10 +449,10 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     /* Commit: a valid gain is kept as the held one (also when its command was not finite);
      * the state is the last good one once a command went out. */
     if (law_ran && law.gain_status == SDRE_OK) {
-        (void)memcpy(c->gain, law.gain, sizeof c->gain);
+        copy_state(c->gain, law.gain);
     }
     if (outcome != SDRE_TICK_SAFE) {
-        (void)memcpy(c->state, x, sizeof c->state);
+        copy_state(c->state, x);
     }
     return outcome;
 }

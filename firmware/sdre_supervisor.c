@@ -86,7 +86,8 @@ sdre_fault_action sdre_supervisor_action(const sdre_controller_config *cfg, uint
 {
     sdre_fault_action worst = SDRE_ACTION_INDICATE;
     uint32_t i;
-    for (i = 0; i < SDRE_FAULT_COUNT; ++i) {
+    /* up to the highest latched bit only: the fault-free tick asks four times */
+    for (i = 0; i < SDRE_FAULT_COUNT && (faults >> i) != 0u; ++i) {
         const uint32_t bit = (uint32_t)1u << i;
         if ((faults & bit) != 0u) {
             const sdre_fault_action a = sdre_fault_action_of(cfg, bit);
