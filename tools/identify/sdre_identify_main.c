@@ -448,6 +448,18 @@ typedef struct results {
     submodel valve, force, flow;
 } results;
 
+/* A sub-model's report entry from its fit. */
+static void set_submodel(submodel *s, const char *name, const char *equation, size_t samples,
+                         const fit *ft, const char *residual_unit)
+{
+    s->name = name;
+    s->equation = equation;
+    s->samples = samples;
+    s->rms_residual = ft->rms_residual;
+    s->residual_unit = residual_unit;
+    s->r2 = ft->r2;
+}
+
 static void refuse_excitation(const char *path, const char *what, double value, double se)
 {
     fprintf(stderr,
@@ -541,12 +553,8 @@ static void identify_valve(const char *path, const log_data *log, const kernel *
     r->zeta.se = sqrt(var[1]);
     r->ke.se = sqrt(var[2]);
     r->ve0.se = sqrt(var[3]);
-    r->valve.name = "valve";
-    r->valve.equation = "ve'' = -2 zeta wn ve' - wn^2 ve + wn^2 (ke u + ve0)";
-    r->valve.samples = m;
-    r->valve.rms_residual = ft.rms_residual;
-    r->valve.residual_unit = "V/s^2";
-    r->valve.r2 = ft.r2;
+    set_submodel(&r->valve, "valve", "ve'' = -2 zeta wn ve' - wn^2 ve + wn^2 (ke u + ve0)", m,
+                 &ft, "V/s^2");
     check_rel(path, &r->wn);
     check_rel(path, &r->zeta);
     check_rel(path, &r->ke);
@@ -628,12 +636,8 @@ static void identify_force(const char *path, const log_data *log, const kernel *
     r->Fc.name = "Fc";
     r->Fc.value = r->friction.value - kn->mu * kn->N;
     r->Fc.se = r->friction.se;
-    r->force.name = "force_balance";
-    r->force.equation = "y'' = (Ap P_L - sigma y' - (Fc + mu N) sgn y') / m, sliding";
-    r->force.samples = m;
-    r->force.rms_residual = ft.rms_residual;
-    r->force.residual_unit = "m/s^2";
-    r->force.r2 = ft.r2;
+    set_submodel(&r->force, "force_balance",
+                 "y'' = (Ap P_L - sigma y' - (Fc + mu N) sgn y') / m, sliding", m, &ft, "m/s^2");
     check_rel(path, &r->m);
     check_rel(path, &r->sigma);
     check_rel(path, &r->friction);
@@ -821,13 +825,10 @@ static void identify_flow(const char *path, const log_data *log, const kernel *k
     r->vep.value = vep;
     r->ven.name = "ven";
     r->ven.value = ven;
-    r->flow.name = "flow";
-    r->flow.equation = "y' = (kqp max(ve - vep, 0) s + kqn min(ve - ven, 0) s) / Ap - V0/(2 "
-                       "beta Ap) P_L', s = sqrt(Ps - sgn(ve) P_L)";
-    r->flow.samples = fd.m;
-    r->flow.rms_residual = ft.rms_residual;
-    r->flow.residual_unit = "m/s";
-    r->flow.r2 = ft.r2;
+    set_submodel(&r->flow, "flow",
+                 "y' = (kqp max(ve - vep, 0) s + kqn min(ve - ven, 0) s) / Ap - V0/(2 "
+                 "beta Ap) P_L', s = sqrt(Ps - sgn(ve) P_L)",
+                 fd.m, &ft, "m/s");
     /* Jacobian of the model in (beta, kqp, kqn, vep, ven): a Gauss-Newton fit of the residual
      * gives the covariance (its step is ~0 at the optimum) */
     flow_regressors(&fd, vep, ven, true);
