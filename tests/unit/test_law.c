@@ -32,6 +32,17 @@ static int setup(void **state)
     return 0;
 }
 
+/* The structured gain of @p x by a complete solve from a cold workspace (a solve the law
+ * spreads over ticks takes another path to the same roots: equal to rounding). */
+static void complete_solve(const fixture *f, const double x[SDRE_MODEL_N], double K[SDRE_MODEL_N])
+{
+    static sdre_gain_ws ws;
+    sdre_gain_ws_init(&ws);
+    assert_int_equal(sdre_gain_hydraulic(&f->cfg.model, x, f->cfg.q, f->cfg.r,
+                                         SDRE_METHOD_STRUCTURED, &ws, K),
+                     SDRE_OK);
+}
+
 static void test_held_gain_in_dead_band(void **state)
 {
     fixture *f = (fixture *)*state;
@@ -51,7 +62,6 @@ static void test_fresh_gain(void **state)
 {
     fixture *f = (fixture *)*state;
     const double x[SDRE_MODEL_N] = {0.01, 0.01, 1e6, 0.0, 2.0}; /* spool open */
-    static sdre_gain_ws ws;
     sdre_law_output out;
     double K[SDRE_MODEL_N], u = 0.0;
     unsigned ticks;
@@ -67,12 +77,8 @@ static void test_fresh_gain(void **state)
         assert_memory_equal(out.gain, k_held, sizeof out.gain);
     }
     assert_int_equal(out.gain_status, SDRE_OK);
-    /* the SDRE gain of that state, as the gain module's own entry point gives it (a solve
-     * spread over ticks takes another path to the same roots: equal to rounding) */
-    sdre_gain_ws_init(&ws);
-    assert_int_equal(sdre_gain_hydraulic(&f->cfg.model, x, f->cfg.q, f->cfg.r,
-                                         SDRE_METHOD_STRUCTURED, &ws, K),
-                     SDRE_OK);
+    /* the SDRE gain of that state, as the gain module's own entry point gives it */
+    complete_solve(f, x, K);
     for (i = 0; i < SDRE_MODEL_N; ++i) {
         ASSERT_CLOSE(out.gain[i], K[i], 1e-12, 0.0);
     }
@@ -85,7 +91,6 @@ static void test_unfinished_solve_holds_the_gain(void **state)
 {
     fixture *f = (fixture *)*state;
     const double x[SDRE_MODEL_N] = {0.01, 0.01, 1e6, 0.0, 2.0}; /* spool open */
-    static sdre_gain_ws ws;
     sdre_law_output out;
     double K[SDRE_MODEL_N];
     unsigned ticks;
@@ -110,10 +115,7 @@ static void test_unfinished_solve_holds_the_gain(void **state)
         assert_true(f->ws.structured.sweeps <= SDRE_STRUCTURED_TICK_SWEEPS);
     }
     assert_int_equal(out.gain_status, SDRE_OK);
-    sdre_gain_ws_init(&ws);
-    assert_int_equal(sdre_gain_hydraulic(&f->cfg.model, x, f->cfg.q, f->cfg.r,
-                                         SDRE_METHOD_STRUCTURED, &ws, K),
-                     SDRE_OK);
+    complete_solve(f, x, K);
     for (i = 0; i < SDRE_MODEL_N; ++i) {
         ASSERT_CLOSE(out.gain[i], K[i], 1e-12, 0.0);
     }
