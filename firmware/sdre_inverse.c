@@ -210,16 +210,18 @@ static bool deadband_blend(const sdre_model_params *p, double o_w, double o, dou
         return false;
     }
     if (o >= 0.0) {
-        blend_half(o / o_p, s0 * o_p, g_p * o_p, v);
+        const double inv_op = 1.0 / o_p;
+        blend_half(o * inv_op, s0 * o_p, g_p * o_p, v);
         f[0] = v[0];
-        f[1] = v[1] / o_p;
-        f[2] = v[2] / (o_p * o_p);
+        f[1] = v[1] * inv_op;
+        f[2] = v[2] * inv_op * inv_op;
     } else {
         /* mirror image: ve(o) = -V(-o/o_n) */
-        blend_half(-o / o_n, s0 * o_n, g_n * o_n, v);
+        const double inv_on = 1.0 / o_n;
+        blend_half(-o * inv_on, s0 * o_n, g_n * o_n, v);
         f[0] = -v[0];
-        f[1] = v[1] / o_n;
-        f[2] = -v[2] / (o_n * o_n);
+        f[1] = v[1] * inv_on;
+        f[2] = -v[2] * inv_on * inv_on;
     }
     return true;
 }
@@ -300,9 +302,9 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     {
         /* z = y'/v_s with v_s = v_s0 sqrt(1 + (y''/a_s)^2): 1/v_s as a jet in y'' (uses y^(5)),
          * h(s) = (1 + s^2)^(-1/2) and its derivatives at s = y''/a_s. */
-        const double a_s = cfg->friction_smoothing_acceleration_m_s2;
+        const double inv_a_s = 1.0 / cfg->friction_smoothing_acceleration_m_s2;
         const double inv_v0 = 1.0 / cfg->friction_smoothing_speed_m_s;
-        const double sc = y[2] / a_s;
+        const double sc = y[2] * inv_a_s;
         const double inv_u = 1.0 / (1.0 + sc * sc);
         const double h = sdre_sqrt(inv_u);
         jet speed, accel;
@@ -312,7 +314,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         f[3] = inv_v0 * 3.0 * sc * (3.0 - 2.0 * sc * sc) * h * inv_u * inv_u * inv_u;
         for (k = 0; k < 4; ++k) {
             speed.d[k] = y[k + 1];
-            accel.d[k] = y[k + 2] / a_s;
+            accel.d[k] = y[k + 2] * inv_a_s;
         }
         z = jet_mul(speed, jet_compose(f, accel));
     }
@@ -325,11 +327,15 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         f[3] = (6.0 * t * t - 2.0) * sech2;
     }
     fric = jet_compose(f, z);
-    for (k = 0; k < 4; ++k) {
-        const double load = specimen_N != NULL ? specimen_N[k] : 0.0;
-        pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
-                       fs * fric.d[k] + load) /
-                      p->piston_area_m2;
+    {
+        /* one division a call, not one per order: divisions are the costly flops of a tick */
+        const double inv_area = 1.0 / p->piston_area_m2;
+        for (k = 0; k < 4; ++k) {
+            const double load = specimen_N != NULL ? specimen_N[k] : 0.0;
+            pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
+                           fs * fric.d[k] + load) *
+                          inv_area;
+        }
     }
     {
         const double limit = cfg->pressure_limit_fraction * p->supply_pressure_Pa;
@@ -360,17 +366,16 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         /* cppcheck-suppress misra-c2012-9.3 ; a struct from a call, not a partial array list */
         const jet radicand = jet_scaled_sum(-1.0, abs_pl, p->supply_pressure_Pa, unit);
         const double r = sdre_sqrt(radicand.d[0]);
+        const double ir = 1.0 / r; /* the radicand is r^2 */
         f[0] = r;
-        f[1] = 0.5 / r;
-        f[2] = -0.25 / (r * radicand.d[0]);
+        f[1] = 0.5 * ir;
+        f[2] = -0.25 * ir * ir * ir;
         f[3] = 0.0; /* order 3 is not carried past Q_L */
         root = jet_compose(f, radicand);
-    }
-    {
-        const double r = root.d[0];
-        f[0] = 1.0 / r;
-        f[1] = -1.0 / (r * r);
-        f[2] = 2.0 / (r * r * r);
+        /* 1/root: x -> 1/x at x = r, the same reciprocal */
+        f[0] = ir;
+        f[1] = -ir * ir;
+        f[2] = 2.0 * ir * ir * ir;
         f[3] = 0.0;
         inv_root = jet_compose(f, root);
     }
@@ -408,8 +413,11 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
 
     /* (12) inverted: k_e u = ve''/w^2 + (2 zeta/w) ve' + ve - v_e0. */
     w = p->valve_natural_freq_rad_s;
-    u_raw = (ve.d[2] / (w * w) + 2.0 * p->valve_damping / w * ve.d[1] + ve.d[0] - ve0) /
-            p->valve_input_gain;
+    {
+        const double inv_w = 1.0 / w;
+        u_raw = ((ve.d[2] * inv_w + 2.0 * p->valve_damping * ve.d[1]) * inv_w + ve.d[0] - ve0) /
+                p->valve_input_gain;
+    }
     limited_u = soft_limit(u_raw, cfg->saturation_knee_fraction * cfg->command_limit_V,
                            cfg->command_limit_V, f);
     u = f[0];
