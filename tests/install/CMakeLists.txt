@@ -81,3 +81,12 @@ add_test(NAME install.bench_version
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)
 set_tests_properties(install.bench_version PROPERTIES
                      SKIP_REGULAR_EXPRESSION "sdre-bench is not part of this build")
+foreach(_tool sdre-identify sdre-twr)
+  string(REPLACE "sdre-" "" _short ${_tool})
+  add_test(NAME install.${_short}_version
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<$<TARGET_EXISTS:${_tool}>:$<TARGET_FILE:${_tool}>>
+                   -DNAME=${_tool} -DVERSION=${PROJECT_VERSION}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_version.cmake)
+  set_tests_properties(install.${_short}_version PROPERTIES
+                       SKIP_REGULAR_EXPRESSION "${_tool} is not part of this build")
+endforeach()

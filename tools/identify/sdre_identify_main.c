@@ -1115,6 +1115,7 @@ static void usage(FILE *f)
           "  --flow-smoothing S      the same for the flow model (s, default 0.02)\n"
           "  --known NAME=VALUE      a known parameter: Ap, V0, Ps, mu, N (default: the\n"
           "                          paper's)\n"
+          "  --version               print 'sdre-identify VERSION' and exit\n"
           "Exit status: 0 identified; 1 a file could not be written; 2 a bad log (missing\n"
           "column, non-monotonic time, NaN, too few rows, too little excitation) or bad\n"
           "options, with a message naming the problem.\n",
@@ -1166,6 +1167,10 @@ int main(int argc, char **argv)
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
+            return 0;
+        }
+        if (strcmp(a, "--version") == 0) {
+            printf("sdre-identify %s\n", SDRE_VERSION_STRING);
             return 0;
         }
         if (a[0] != '-' || a[1] != '-') {
