@@ -124,8 +124,9 @@ static long max_rss_kib(void)
     return getrusage(RUSAGE_SELF, &usage) == 0 ? usage.ru_maxrss : 0L;
 }
 
-/* What the cycle analysis takes from a tick: the measured position and the controller's
- * specimen-force estimate, the plant's position and the specimen's true force. */
+/* What the cycle analysis takes from a tick: the measured position, the controller's
+ * specimen-force estimate (the offline one, computed after the run, goes beside it), the
+ * plant's position and the specimen's true force. */
 static void cycle_sample(const sdre_sim_tick *tick, sdre_sim_cycle_sample *s)
 {
     s->time_s = tick->time_s;
@@ -134,6 +135,7 @@ static void cycle_sample(const sdre_sim_tick *tick, sdre_sim_cycle_sample *s)
     s->full_cycle = tick->protocol_full_cycle;
     s->position_m = tick->report->position_m;
     s->force_N = tick->report->specimen_force_estimate_N;
+    s->offline_force_N = (double)NAN; /* computed after the run */
     s->true_position_m = tick->true_state[SDRE_X_Y];
     s->true_force_N = tick->specimen_force_N;
 }
@@ -153,7 +155,9 @@ static void fan_out(void *user, const sdre_sim_tick *tick)
     if (fo->cycles != NULL) {
         sdre_sim_cycle_sample sample;
         cycle_sample(tick, &sample);
-        (void)sdre_sim_cycles_add(fo->cycles, &sample); /* out of memory: reported at the end */
+        /* out of memory: reported at the end */
+        (void)sdre_sim_cycles_record(fo->cycles, &sample,
+                                     tick->report->pressure_a_Pa - tick->report->pressure_b_Pa);
     }
 }
 
@@ -497,7 +501,21 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
                                        ? result->metrics.sim_seconds / (wall - log.seconds)
                                        : (double)INFINITY;
 
-    sdre_sim_cycles_finish(&cycles);
+    {
+        /* beside the controller's real-time estimate, the post-processed one: the specimen
+         * force from the measured channels, zero-phase, with the controller's model
+         * (sdre_sim_offline_force()) */
+        const sdre_model_params *mp = &cfg->controller.model;
+        sdre_sim_offline_model om;
+        om.piston_area_m2 = mp->piston_area_m2;
+        om.mass_kg = mp->mass_kg;
+        om.viscous_Ns_m = mp->viscous_friction_Ns_m;
+        om.friction_N =
+            mp->coulomb_friction_N + mp->guide_friction_coeff * mp->guide_normal_load_N;
+        om.stick_speed_m_s = cfg->controller.force_observer_stick_m_s;
+        /* out of memory: reported with the files; a refused model leaves no cycle */
+        (void)sdre_sim_cycles_finish_offline(&cycles, &om, cfg->rig.tick_s);
+    }
     if (result->outcome == SDRE_SIM_SIL_BAD_CONFIG) {
         sdre_sim_cycles_free(&cycles);
         snprintf(message, message_len, "configuration refused (controller init: %s)",

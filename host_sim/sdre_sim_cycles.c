@@ -116,6 +116,133 @@ sdre_status sdre_sim_loop_analyze(const double *d_m, const double *force_N, size
     return SDRE_OK;
 }
 
+/* The centred quadratic least-squares fit of @p x over ticks i - h .. i + h: its value, slope
+ * and half its curvature at i (per tick, per tick squared). */
+static void quadratic_fit(const double *x, size_t i, size_t h, double *value, double *slope,
+                          double *half_curvature)
+{
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, m2 = 0.0, m4 = 0.0, count, det;
+    size_t k;
+    for (k = 0; k <= 2u * h; ++k) {
+        const double u = (double)k - (double)h;
+        const double xj = x[i + k - h];
+        s0 += xj;
+        s1 += u * xj;
+        s2 += u * u * xj;
+        m2 += u * u;
+        m4 += u * u * u * u;
+    }
+    count = (double)(2u * h + 1u);
+    det = count * m4 - m2 * m2;
+    *value = (m4 * s0 - m2 * s2) / det;
+    *slope = s1 / m2;
+    *half_curvature = (count * s2 - m2 * s0) / det;
+}
+
+/* The window's half-width at tick i of n: shortened symmetrically near the ends. */
+static size_t half_width_at(size_t i, size_t n, size_t half_width)
+{
+    size_t h = half_width;
+    if (h > i) {
+        h = i;
+    }
+    if (h > n - 1u - i) {
+        h = n - 1u - i;
+    }
+    return h;
+}
+
+static bool model_valid(const sdre_sim_offline_model *m)
+{
+    return m->piston_area_m2 >= 0.0 && m->mass_kg >= 0.0 && m->viscous_Ns_m >= 0.0 &&
+           m->friction_N >= 0.0 && m->stick_speed_m_s > 0.0 &&
+           isfinite(m->piston_area_m2 + m->mass_kg + m->viscous_Ns_m + m->friction_N +
+                    m->stick_speed_m_s);
+}
+
+/* Mean of @p x over ticks [from, to) (to > from). */
+static double mean_of(const double *x, size_t from, size_t to)
+{
+    double sum = 0.0;
+    size_t k;
+    for (k = from; k < to; ++k) {
+        sum += x[k];
+    }
+    return sum / (double)(to - from);
+}
+
+/* In each interval where |speed| < stick the drive force becomes the straight line between its
+ * means over the @p side ticks before and after (the one side there is, else left alone). */
+static void bridge_sticks(double *drive, const double *speed, size_t n, double stick,
+                          size_t side)
+{
+    size_t i = 0;
+    while (i < n) {
+        size_t end = i, k, before, after;
+        double f0, f1;
+        if (fabs(speed[i]) >= stick) {
+            ++i;
+            continue;
+        }
+        while (end < n && fabs(speed[end]) < stick) {
+            ++end;
+        }
+        before = i < side ? i : side;
+        after = n - end < side ? n - end : side;
+        if (before > 0u || after > 0u) {
+            f0 = before > 0u ? mean_of(drive, i - before, i) : mean_of(drive, end, end + after);
+            f1 = after > 0u ? mean_of(drive, end, end + after) : f0;
+            for (k = i; k < end; ++k) {
+                const double s = ((double)(k - i) + 1.0) / ((double)(end - i) + 1.0);
+                drive[k] = f0 + s * (f1 - f0);
+            }
+        }
+        i = end;
+    }
+}
+
+sdre_status sdre_sim_offline_force(const double *position_m, const double *load_pressure_Pa,
+                                   size_t n, double tick_s, size_t half_width,
+                                   size_t stick_side, const sdre_sim_offline_model *m,
+                                   double *work, double *force_N)
+{
+    double *drive, *speed;
+    size_t i;
+    if (position_m == NULL || load_pressure_Pa == NULL || m == NULL || work == NULL ||
+        force_N == NULL || n < 3u || !(tick_s > 0.0) || !isfinite(tick_s) ||
+        stick_side == 0u || !model_valid(m)) {
+        return SDRE_INVALID_INPUT;
+    }
+    drive = work;
+    speed = work + n;
+    /* A_p p - F_f sgn(v) per tick, v from the fit: the friction's jump at a reversal is in the
+     * pressure too, so both are smoothed by the same fit below and the jumps cancel */
+    for (i = 0; i < n; ++i) {
+        const size_t h = half_width_at(i, n, half_width);
+        double value, slope = 0.0, half_curvature;
+        if (h > 0u) {
+            quadratic_fit(position_m, i, h, &value, &slope, &half_curvature);
+        }
+        speed[i] = slope / tick_s;
+        drive[i] = m->piston_area_m2 * load_pressure_Pa[i] -
+                   (speed[i] >= 0.0 ? m->friction_N : -m->friction_N);
+    }
+    bridge_sticks(drive, speed, n, m->stick_speed_m_s, stick_side);
+    for (i = 0; i < n; ++i) {
+        const size_t h = half_width_at(i, n, half_width);
+        double y_fit, slope, half_curvature, g_fit, g_slope, g_curvature;
+        if (h == 0u) {
+            force_N[i] = drive[i]; /* an end tick, or no smoothing: no centred window */
+            continue;
+        }
+        quadratic_fit(position_m, i, h, &y_fit, &slope, &half_curvature);
+        quadratic_fit(drive, i, h, &g_fit, &g_slope, &g_curvature);
+        force_N[i] = g_fit - m->mass_kg * 2.0 * half_curvature / (tick_s * tick_s) -
+                     m->viscous_Ns_m * slope / tick_s;
+    }
+    return SDRE_OK;
+}
+
 void sdre_sim_cycles_init(sdre_sim_cycles *c, double extreme_fraction)
 {
     memset(c, 0, sizeof(*c));
@@ -165,6 +292,7 @@ static bool close_cycle(sdre_sim_cycles *c)
     r.start_s = c->first.time_s;
     r.end_s = c->last_time_s;
     r.status = sdre_sim_loop_analyze(c->position_m, c->force_N, n, w, &r.measured);
+    (void)sdre_sim_loop_analyze(c->position_m, c->offline_force_N, n, w, &r.offline);
     {
         const sdre_status truth =
             sdre_sim_loop_analyze(c->true_position_m, c->true_force_N, n, w, &r.truth);
@@ -189,7 +317,8 @@ bool sdre_sim_cycles_add(sdre_sim_cycles *c, const sdre_sim_cycle_sample *s)
     if (c->count == c->capacity) {
         const size_t cap = c->capacity == 0u ? 4096u : 2u * c->capacity;
         if (!grow(&c->position_m, cap) || !grow(&c->force_N, cap) ||
-            !grow(&c->true_position_m, cap) || !grow(&c->true_force_N, cap)) {
+            !grow(&c->true_position_m, cap) || !grow(&c->true_force_N, cap) ||
+            !grow(&c->offline_force_N, cap)) {
             c->out_of_memory = true;
             return false;
         }
@@ -202,6 +331,7 @@ bool sdre_sim_cycles_add(sdre_sim_cycles *c, const sdre_sim_cycle_sample *s)
     c->force_N[c->count] = s->force_N;
     c->true_position_m[c->count] = s->true_position_m;
     c->true_force_N[c->count] = s->true_force_N;
+    c->offline_force_N[c->count] = s->offline_force_N;
     c->last_time_s = s->time_s;
     ++c->count;
     return ok;
@@ -310,26 +440,90 @@ void sdre_sim_cycles_finish(sdre_sim_cycles *c)
     }
 }
 
+bool sdre_sim_cycles_record(sdre_sim_cycles *c, const sdre_sim_cycle_sample *s,
+                            double load_pressure_Pa)
+{
+    if (s->block < 0) {
+        return true; /* outside a protocol: no cycle, and a long run without one holds nothing */
+    }
+    if (c->run_count == c->run_capacity) {
+        const size_t cap = c->run_capacity == 0u ? 65536u : 2u * c->run_capacity;
+        sdre_sim_cycle_sample *q = (sdre_sim_cycle_sample *)realloc(c->run, cap * sizeof(*q));
+        if (q == NULL) {
+            c->out_of_memory = true;
+            return false;
+        }
+        c->run = q;
+        if (!grow(&c->run_pressure_Pa, cap)) {
+            c->out_of_memory = true;
+            return false;
+        }
+        c->run_capacity = cap;
+    }
+    c->run[c->run_count] = *s;
+    c->run_pressure_Pa[c->run_count] = load_pressure_Pa;
+    ++c->run_count;
+    return true;
+}
+
+bool sdre_sim_cycles_finish_offline(sdre_sim_cycles *c, const sdre_sim_offline_model *m,
+                                    double tick_s)
+{
+    const size_t n = c->run_count;
+    double *buffer = NULL;
+    bool ok = true;
+    size_t i;
+    if (n >= 3u) {
+        /* positions, forces and the estimator's scratch space */
+        buffer = (double *)malloc(4u * n * sizeof(double));
+        if (buffer == NULL) {
+            c->out_of_memory = true;
+            ok = false;
+        } else {
+            for (i = 0; i < n; ++i) {
+                buffer[i] = c->run[i].position_m;
+            }
+            ok = sdre_sim_offline_force(buffer, c->run_pressure_Pa, n, tick_s,
+                                        SDRE_SIM_OFFLINE_HALF_WIDTH,
+                                        SDRE_SIM_OFFLINE_STICK_SIDE, m, buffer + 2u * n,
+                                        buffer + n) == SDRE_OK;
+        }
+    }
+    for (i = 0; i < n && ok && n >= 3u; ++i) {
+        sdre_sim_cycle_sample s = c->run[i];
+        s.offline_force_N = buffer[n + i];
+        ok = sdre_sim_cycles_add(c, &s);
+    }
+    free(buffer);
+    sdre_sim_cycles_finish(c);
+    return ok;
+}
+
 void sdre_sim_cycles_free(sdre_sim_cycles *c)
 {
     free(c->position_m);
     free(c->force_N);
     free(c->true_position_m);
     free(c->true_force_N);
+    free(c->offline_force_N);
+    free(c->run);
+    free(c->run_pressure_Pa);
     free(c->results);
     free(c->blocks);
     sdre_sim_cycles_init(c, c->extreme_fraction);
 }
 
 /* The figures of a cycle, in the order of the JSON object and the CSV columns. */
-#define CYCLE_FIGURES 23u
+#define CYCLE_FIGURES 27u
 static const char *const cycle_keys[CYCLE_FIGURES] = {
     "block",           "cycle",          "samples",        "start_s",
     "end_s",           "k_eff_N_m",      "k_eff_true_N_m", "xi_eq",
     "xi_eq_true",      "energy_J",       "energy_true_J",  "d_plus_m",
     "d_minus_m",       "f_plus_N",       "f_minus_N",      "strength_N",
     "d_plus_true_m",   "d_minus_true_m", "f_plus_true_N",  "f_minus_true_N",
-    "strength_true_N", "k_eff_difference", "xi_eq_difference"};
+    "strength_true_N", "k_eff_difference", "xi_eq_difference",
+    "k_eff_offline_N_m", "xi_eq_offline", "k_eff_offline_difference",
+    "xi_eq_offline_difference"};
 
 static void cycle_figures(const sdre_sim_cycle_result *r, double v[CYCLE_FIGURES])
 {
@@ -356,6 +550,10 @@ static void cycle_figures(const sdre_sim_cycle_result *r, double v[CYCLE_FIGURES
     v[20] = r->truth.strength_N;
     v[21] = relative_difference(r->measured.k_eff_N_m, r->truth.k_eff_N_m);
     v[22] = relative_difference(r->measured.xi_eq, r->truth.xi_eq);
+    v[23] = r->offline.k_eff_N_m;
+    v[24] = r->offline.xi_eq;
+    v[25] = relative_difference(r->offline.k_eff_N_m, r->truth.k_eff_N_m);
+    v[26] = relative_difference(r->offline.xi_eq, r->truth.xi_eq);
 }
 
 static void put_number(FILE *f, double v, const char *null_text)

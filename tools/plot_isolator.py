@@ -8,6 +8,7 @@ usage:
       in grey beneath), beside the displacement and the tracking error against time
   plot_isolator.py --table CYCLES.csv SUMMARY.json
       prints the blocks' means and the worst measured-vs-true k_eff and xi_eq differences
+      (and those of the offline force estimate, when the cycles carry them)
   plot_isolator.py --check SUMMARY.json MAX_ERROR_M K_EFF_TOL XI_EQ_TOL
       exit 1 unless the run completed without a fault, max |error| <= MAX_ERROR_M, and in
       every full cycle |k_eff - k_eff_true| / k_eff_true <= K_EFF_TOL and the same for xi_eq
@@ -76,6 +77,12 @@ def print_table(cycles, summary):
             print("worst measured-vs-true %s difference: n/a" % name)
         else:
             print("worst measured-vs-true %s difference: %.3f %% (block %d, cycle %d)"
+                  % (name, 100.0 * c[key], c["block"], c["cycle"]))
+    for key, name in (("k_eff_offline_difference", "k_eff"),
+                      ("xi_eq_offline_difference", "xi_eq")):
+        c = worst(cycles, key)
+        if c is not None:  # the force computed after the run (docs/isolator-tests.md)
+            print("worst offline-vs-true %s difference: %.3f %% (block %d, cycle %d)"
                   % (name, 100.0 * c[key], c["block"], c["cycle"]))
 
 

@@ -381,6 +381,7 @@ static void feed_cycle(sdre_sim_cycles *c, int32_t block, int32_t cycle, bool fu
         s.full_cycle = full;
         s.position_m = d_buf[i];
         s.force_N = scale * f_buf[i];
+        s.offline_force_N = (double)NAN; /* none: the offline loop is NaN */
         s.true_position_m = d_buf[i];
         s.true_force_N = f_buf[i];
         assert_true(sdre_sim_cycles_add(c, &s));
@@ -520,6 +521,231 @@ static void test_json_and_csv(void **state)
     sdre_sim_cycles_free(&c);
 }
 
+/* The offline force estimate against a synthetic run whose force is known. The actuator moves
+ * as y = D sin(theta), theta = w t, at 1 kHz, except for a stick of `stick` ticks at the first
+ * positive extreme (theta held at pi/2: v = a = 0) during which the rod's friction turns from
+ * +F_f to -F_f in a straight line; the specimen is linear viscoelastic, F = k y + c v (constant
+ * in the stick), and the load pressure is exactly p = (F + m a + sigma v + rod friction) / A_p. */
+#define OFF_N 3000u
+#define OFF_TICK 0.001
+#define OFF_D 0.1
+#define OFF_W PI               /* a 2 s period */
+#define OFF_K 1.0e5            /* N/m: k D = 10 kN */
+#define OFF_C 2.0e4            /* N s/m */
+#define OFF_STICK_AT 500u      /* theta = pi/2 there */
+static double off_y[OFF_N], off_p[OFF_N], off_f[OFF_N], off_est[OFF_N], off_work[2u * OFF_N];
+
+static sdre_sim_offline_model off_model(void)
+{
+    sdre_sim_offline_model m;
+    m.piston_area_m2 = 0.01;
+    m.mass_kg = 441.0;
+    m.viscous_Ns_m = 23555.0;
+    m.friction_N = 993.26;
+    m.stick_speed_m_s = 0.002;
+    return m;
+}
+
+static void offline_run(size_t stick)
+{
+    const sdre_sim_offline_model m = off_model();
+    size_t i;
+    for (i = 0; i < OFF_N; ++i) {
+        const bool stuck = stick > 0u && i >= OFF_STICK_AT && i <= OFF_STICK_AT + stick;
+        const size_t k = i < OFF_STICK_AT ? i : (stuck ? OFF_STICK_AT : i - stick);
+        const double th = OFF_W * OFF_TICK * (double)k;
+        const double v = stuck ? 0.0 : OFF_W * OFF_D * cos(th);
+        const double a = stuck ? 0.0 : -OFF_W * OFF_W * OFF_D * sin(th);
+        double rod = v >= 0.0 ? m.friction_N : -m.friction_N;
+        if (stuck) {
+            rod = m.friction_N * (1.0 - 2.0 * (double)(i - OFF_STICK_AT) / (double)stick);
+        }
+        off_y[i] = OFF_D * sin(th);
+        off_f[i] = OFF_K * off_y[i] + OFF_C * v;
+        off_p[i] = (off_f[i] + m.mass_kg * a + m.viscous_Ns_m * v + rod) / m.piston_area_m2;
+    }
+}
+
+/* max |estimate - F| over ticks [from, to) */
+static double off_max_error(size_t from, size_t to)
+{
+    double e = 0.0;
+    size_t i;
+    for (i = from; i < to; ++i) {
+        e = fmax(e, fabs(off_est[i] - off_f[i]));
+    }
+    return e;
+}
+
+/* No stick: the fit of a sine over 41 ms and the straight line across the stick band at the
+ * reversals (|v| < 2 mm/s over +-2 ms) leave the force within 0.2 % of k D everywhere but the
+ * first and last 20 ticks (shortened windows). */
+static void test_offline_force_sine(void **state)
+{
+    const sdre_sim_offline_model m = off_model();
+    (void)state;
+    offline_run(0u);
+    assert_int_equal(sdre_sim_offline_force(off_y, off_p, OFF_N, OFF_TICK, 20u, 5u, &m,
+                                            off_work, off_est),
+                     SDRE_OK);
+    assert_in_range_d(off_max_error(20u, OFF_N - 20u), 0.0, 0.002 * OFF_K * OFF_D);
+    /* the ends: the window shortened symmetrically, still the sine's force within 1 % */
+    assert_in_range_d(off_max_error(1u, 20u), 0.0, 0.01 * OFF_K * OFF_D);
+}
+
+/* A 10 ms stick whose friction flips by 2 F_f (2 kN) while the table is still: bridged, the
+ * estimate stays within 1 % of k D around it (86 N here: the fit's window across the
+ * acceleration's jumps) and within 0.2 % of k D beyond 60 ticks of it; unbridged (a stick speed
+ * below every speed) the flip shows (123 N). */
+static void test_offline_force_stick(void **state)
+{
+    sdre_sim_offline_model m = off_model();
+    const double tol = 0.01 * OFF_K * OFF_D;
+    (void)state;
+    offline_run(10u);
+    assert_int_equal(sdre_sim_offline_force(off_y, off_p, OFF_N, OFF_TICK, 20u, 5u, &m,
+                                            off_work, off_est),
+                     SDRE_OK);
+    assert_in_range_d(off_max_error(OFF_STICK_AT - 60u, OFF_STICK_AT + 71u), 0.0, tol);
+    assert_in_range_d(fmax(off_max_error(20u, OFF_STICK_AT - 60u),
+                           off_max_error(OFF_STICK_AT + 71u, OFF_N - 20u)),
+                      0.0, 0.002 * OFF_K * OFF_D);
+    m.stick_speed_m_s = 1e-12;
+    assert_int_equal(sdre_sim_offline_force(off_y, off_p, OFF_N, OFF_TICK, 20u, 5u, &m,
+                                            off_work, off_est),
+                     SDRE_OK);
+    assert_true(off_max_error(OFF_STICK_AT - 60u, OFF_STICK_AT + 71u) > tol);
+}
+
+/* half_width 0: no fit, v = a = 0, so the whole record is one stick interval without ticks
+ * either side, left alone: F = A_p p - F_f (v = 0 counts as positive). */
+static void test_offline_force_no_window(void **state)
+{
+    const sdre_sim_offline_model m = off_model();
+    const double y[4] = {0.0, 0.001, 0.002, 0.003};
+    const double p[4] = {1.0e6, 2.0e6, 3.0e6, 4.0e6};
+    double work[8], f[4];
+    (void)state;
+    assert_int_equal(sdre_sim_offline_force(y, p, 4u, OFF_TICK, 0u, 1u, &m, work, f), SDRE_OK);
+    assert_near(f[0], 0.01 * 1.0e6 - m.friction_N, 1e-9);
+    assert_near(f[3], 0.01 * 4.0e6 - m.friction_N, 1e-9);
+}
+
+/* NULL pointers, n < 3, a bad tick or stick side, a bad model figure: refused, output untouched. */
+static void test_offline_force_invalid(void **state)
+{
+    const sdre_sim_offline_model good = off_model();
+    sdre_sim_offline_model m;
+    double y[3] = {0.0, 0.001, 0.002}, p[3] = {0.0, 0.0, 0.0}, work[6], f[3] = {7.0, 7.0, 7.0};
+    size_t k;
+    (void)state;
+    assert_int_equal(sdre_sim_offline_force(NULL, p, 3u, OFF_TICK, 1u, 1u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, NULL, 3u, OFF_TICK, 1u, 1u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, OFF_TICK, 1u, 1u, NULL, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, OFF_TICK, 1u, 1u, &good, NULL, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, OFF_TICK, 1u, 1u, &good, work, NULL),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 2u, OFF_TICK, 1u, 1u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, 0.0, 1u, 1u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, (double)INFINITY, 1u, 1u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_sim_offline_force(y, p, 3u, OFF_TICK, 1u, 0u, &good, work, f),
+                     SDRE_INVALID_INPUT);
+    for (k = 0; k < 7u; ++k) {
+        m = good;
+        switch (k) {
+        case 0: m.piston_area_m2 = -0.01; break;
+        case 1: m.mass_kg = -1.0; break;
+        case 2: m.viscous_Ns_m = -1.0; break;
+        case 3: m.friction_N = -1.0; break;
+        case 4: m.stick_speed_m_s = 0.0; break;
+        case 5: m.friction_N = (double)NAN; break;
+        default: m.mass_kg = (double)INFINITY; break;
+        }
+        assert_int_equal(sdre_sim_offline_force(y, p, 3u, OFF_TICK, 1u, 1u, &m, work, f),
+                         SDRE_INVALID_INPUT);
+    }
+    assert_near(f[0], 7.0, 0.0);
+    assert_near(f[2], 7.0, 0.0);
+}
+
+/* The collector after the run: a full cycle of the synthetic run inside 1.5 s of protocol
+ * recorded (measured position and pressure; a tick outside the protocol is not kept), with a
+ * real-time estimate 10 % high as the measured force: the cycle results keep it (k_eff 10 %
+ * high), the offline loop beside is within 1 % of the true loop's, and the JSON names both. */
+static void test_collector_offline(void **state)
+{
+    const sdre_sim_offline_model m = off_model();
+    sdre_sim_cycles c;
+    FILE *f;
+    char *text;
+    size_t i;
+    (void)state;
+    offline_run(0u);
+    sdre_sim_cycles_init(&c, SDRE_SIM_CYCLES_EXTREME_FRACTION);
+    for (i = 0; i < OFF_N; ++i) {
+        sdre_sim_cycle_sample s;
+        s.time_s = OFF_TICK * (double)i;
+        s.block = 0;
+        s.cycle = i >= 250u && i < 2250u ? 1 : -1; /* one full cycle from the zero crossing */
+        s.full_cycle = s.cycle >= 0;
+        s.position_m = off_y[i];
+        s.force_N = 1.1 * off_f[i];
+        s.offline_force_N = 0.0; /* replaced by the offline estimate */
+        s.true_position_m = off_y[i];
+        s.true_force_N = off_f[i];
+        assert_true(sdre_sim_cycles_record(&c, &s, off_p[i]));
+    }
+    {
+        /* outside a protocol: not kept */
+        sdre_sim_cycle_sample s;
+        memset(&s, 0, sizeof(s));
+        s.block = -1;
+        assert_true(sdre_sim_cycles_record(&c, &s, 0.0));
+        assert_int_equal(c.run_count, OFF_N);
+    }
+    assert_true(sdre_sim_cycles_finish_offline(&c, &m, OFF_TICK));
+    assert_int_equal(c.result_count, 1u);
+    assert_int_equal(c.results[0].status, SDRE_OK);
+    assert_near(c.results[0].offline.k_eff_N_m / c.results[0].truth.k_eff_N_m, 1.0, 0.01);
+    assert_near(c.results[0].offline.xi_eq / c.results[0].truth.xi_eq, 1.0, 0.01);
+    assert_near(c.results[0].measured.k_eff_N_m / c.results[0].truth.k_eff_N_m, 1.1, 1e-9);
+    f = tmpfile();
+    assert_non_null(f);
+    sdre_sim_cycles_write_json(f, &c);
+    text = read_all(f);
+    assert_non_null(strstr(text, "\"k_eff_offline_N_m\": "));
+    assert_non_null(strstr(text, "\"k_eff_difference\": 0.1"));
+    assert_non_null(strstr(text, "\"k_eff_offline_difference\": "));
+    free(text);
+    fclose(f);
+    sdre_sim_cycles_free(&c);
+
+    /* a refused model: no cycle analysed, false */
+    sdre_sim_cycles_init(&c, SDRE_SIM_CYCLES_EXTREME_FRACTION);
+    for (i = 0; i < 10u; ++i) {
+        sdre_sim_cycle_sample s;
+        memset(&s, 0, sizeof(s));
+        s.full_cycle = true;
+        s.position_m = off_y[i];
+        assert_true(sdre_sim_cycles_record(&c, &s, off_p[i]));
+    }
+    {
+        sdre_sim_offline_model bad = m;
+        bad.mass_kg = -1.0;
+        assert_false(sdre_sim_cycles_finish_offline(&c, &bad, OFF_TICK));
+    }
+    assert_int_equal(c.result_count, 0u);
+    assert_false(c.out_of_memory);
+    sdre_sim_cycles_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -536,6 +762,11 @@ int main(void)
         cmocka_unit_test(test_collector_groups_cycles),
         cmocka_unit_test(test_collector_short_cycle),
         cmocka_unit_test(test_json_and_csv),
+        cmocka_unit_test(test_offline_force_sine),
+        cmocka_unit_test(test_offline_force_stick),
+        cmocka_unit_test(test_offline_force_no_window),
+        cmocka_unit_test(test_offline_force_invalid),
+        cmocka_unit_test(test_collector_offline),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
