@@ -262,7 +262,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     const double *y;
     double f[4], fs, w, spool_limit, ve0, u_raw, u;
     const jet unit = {{1.0, 0.0, 0.0, 0.0}}; /* the constant 1 */
-    jet z, fric, pl_raw, pl, q, abs_pl, root, inv_root, open, ve_raw, ve_dev, ve;
+    jet z, fric, pl_raw, pl, q, abs_pl, inv_root, open, ve_raw, ve_dev, ve;
     bool params_ok, limited_p, limited_ve, limited_u, blend;
     int k;
 
@@ -367,6 +367,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         const jet radicand = jet_scaled_sum(-1.0, abs_pl, p->supply_pressure_Pa, unit);
         const double r = sdre_sqrt(radicand.d[0]);
         const double ir = 1.0 / r; /* the radicand is r^2 */
+        jet root;
         f[0] = r;
         f[1] = 0.5 * ir;
         f[2] = -0.25 * ir * ir * ir;
