@@ -145,9 +145,14 @@ void sdre_adaptation_apply(const sdre_adaptation *a, const sdre_model_params *mo
                            sdre_model_params *out)
 {
     *out = *model;
-    out->flow_gain_pos = a->flow_gain[0];
-    out->flow_gain_neg = a->flow_gain[1];
-    out->deadband_pos_V = a->edge_V[0];
-    out->deadband_neg_V = a->edge_V[1];
-    out->valve_input_gain = a->valve_gain;
+    sdre_adaptation_write(a, out);
+}
+
+void sdre_adaptation_write(const sdre_adaptation *a, sdre_model_params *model)
+{
+    model->flow_gain_pos = a->flow_gain[0];
+    model->flow_gain_neg = a->flow_gain[1];
+    model->deadband_pos_V = a->edge_V[0];
+    model->deadband_neg_V = a->edge_V[1];
+    model->valve_input_gain = a->valve_gain;
 }

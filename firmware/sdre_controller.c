@@ -137,6 +137,7 @@ static sdre_status config_check(const sdre_controller_config *cfg)
         sdre_adaptation_config_check(&cfg->adaptation) != SDRE_OK ||
         !isfinite(cfg->feedforward_lead_s) || cfg->feedforward_lead_s < 0.0 ||
         cfg->feedforward_lead_s > 10.0 * cfg->tick_s ||
+        (cfg->mode == SDRE_MODE_TRACKING && !sdre_demand_history_fits(cfg)) ||
         !sdre_finite_positive(cfg->force_observer_hz) ||
         !(2.0 * 3.14159265358979323846 * cfg->force_observer_hz * cfg->tick_s < 1.0) ||
         !sdre_finite_positive(cfg->force_observer_stick_m_s)) {
@@ -185,7 +186,8 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     sdre_gain_ws_init(&c->ws);
     sdre_adaptation_init(&c->adaptation, &cfg->adaptation, &cfg->model, cfg->spool_filter_hz,
                          cfg->tick_s);
-    sdre_demand_lags(cfg, c->estimate_lag_s);
+    c->inverse_model = cfg->model;
+    sdre_demand_init(cfg, &c->demand);
     sdre_force_observer_init(&c->force_observer, &cfg->model, cfg->force_observer_hz,
                              cfg->force_observer_stick_m_s, cfg->tick_s);
     st = sdre_gain_hydraulic(&cfg->model, cfg->nominal_state, cfg->q, cfg->r, cfg->method, &c->ws,
@@ -373,16 +375,13 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     /* Reference: the sequence (start-up, hold, controlled stop) shapes the setpoint. */
     reference = sdre_supervisor_reference(cfg, sdre_supervisor_action(cfg, c->faults_latched), x,
                                           sp, &c->sup, &sequence_sp);
-    if (cfg->mode == SDRE_MODE_TRACKING) {
-        sdre_model_params adapted;
+    {
         const double force[2] = {c->force_observer.force_N, c->force_observer.force_rate_N_s};
-        sdre_adaptation_apply(&c->adaptation, &cfg->model, &adapted);
-        faults |= sdre_demand_from_setpoint_loaded(cfg, &adapted, c->estimate_lag_s, reference,
-                                                   cfg->force_observer ? force : NULL, x,
-                                                   &demand);
-    } else {
-        faults |= sdre_demand_from_setpoint(cfg, &cfg->model, c->estimate_lag_s, reference, x,
-                                            &demand);
+        if (cfg->mode == SDRE_MODE_TRACKING) {
+            sdre_adaptation_write(&c->adaptation, &c->inverse_model);
+        }
+        faults |= sdre_demand_from_setpoint(cfg, &c->inverse_model, &c->demand, reference,
+                                            cfg->force_observer ? force : NULL, x, &demand);
     }
     if (estimated) {
         faults |= sdre_supervisor_check_limits(cfg, x, demand.x_d[SDRE_X_Y], &c->sup);

@@ -430,6 +430,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     out->load_pressure_rate[1] = pl.d[2];
     out->state[SDRE_X_VEDOT] = ve.d[1];
     out->state[SDRE_X_VE] = ve.d[0];
+    out->spool_acceleration_V_s2 = ve.d[2];
     out->command_V = u;
     out->load_flow_m3_s = q.d[0];
     out->in_deadband_blend = blend;

@@ -1,5 +1,5 @@
 /* The model inverse for callers that validated the model and the configuration themselves
- * (internal to the core: the controller checks both at init and calls it twice a tick). */
+ * (internal to the core: the controller checks both at init and calls it once a tick). */
 #ifndef SDRE_INVERSE_INTERNAL_H
 #define SDRE_INVERSE_INTERNAL_H
 

@@ -97,6 +97,10 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
 void sdre_adaptation_apply(const sdre_adaptation *a, const sdre_model_params *model,
                            sdre_model_params *out);
 
+/** @brief The estimates written into @p model, which keeps its other fields: the flow gains,
+ *         the dead-band edges and the valve gain (five stores a tick, not a copy of the model). */
+void sdre_adaptation_write(const sdre_adaptation *a, sdre_model_params *model);
+
 #ifdef __cplusplus
 }
 #endif

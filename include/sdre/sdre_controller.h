@@ -8,8 +8,9 @@
  *                (firmware/sdre_acquisition.c)
  *   estimation   SVFs for y, ydot and ve, vedot, low-pass for P_L, priming
  *                (sdre_estimator.h, firmware/sdre_estimator.c)
- *   reference    the demand: x_d = [ydot_d, y_d, 0, 0, 0] and feed-forward u_ff = 0 from the
- *                setpoint (firmware/sdre_demand.c)
+ *   reference    the demand from the setpoint: x_d = [ydot_d, y_d, 0, 0, 0] and u_ff = 0 (paper
+ *                mode), or the model inverse's x_d and u_ff (tracking mode)
+ *                (firmware/sdre_demand.c)
  *   law          SDC model -> gain K(x), the last valid one held on a non-OK status
  *                -> u = u_ff - K (x - x_d) (+ optional dead-band inverse) -> DAC limits
  *                (firmware/sdre_law.c)
@@ -323,6 +324,34 @@ typedef struct sdre_tick_report {
                                               before the first valid reading (N) */
 } sdre_tick_report;
 
+/** Ticks the tracking demand remembers. In the tracking mode the feed-forward's lead plus the
+ *  lag of the spool's or of the pressure's estimate must stay below SDRE_DEMAND_HISTORY - 1
+ *  ticks (sdre_controller_init() refuses it otherwise): at the defaults 2.6 ticks; at 1 kHz
+ *  a spool filter down to 22 Hz and a pressure filter down to 11 Hz. */
+#define SDRE_DEMAND_HISTORY 16
+
+/** The tracking demand's memory (firmware/sdre_demand.c): what the configuration fixes, and the
+ *  model inverse's spool and pressure states of the last SDRE_DEMAND_HISTORY ticks, each the
+ *  inverse at its tick plus the feed-forward's lead (the one evaluation of the tick); the
+ *  entries at an estimate's lag are interpolated from them. */
+typedef struct sdre_demand_memory {
+    double lag_s[3];           /**< lags of the position, pressure and spool estimates (s) */
+    double lead_powers[6];     /**< lead^k / k!: the setpoint's Taylor series at the lead */
+    double position_powers[6]; /**< (-lag)^k / k! at the position estimate's lag */
+    uint32_t older[2];         /**< pressure, spool: ticks back to the older of the two entries
+                                    that bracket the lag */
+    double weight[2][4];       /**< pressure, spool: cubic Hermite weights of the older entry's
+                                    value and rate and the newer's value and rate */
+    double load_pressure_Pa[SDRE_DEMAND_HISTORY];        /**< P_L_d (Pa) */
+    double load_pressure_rate_Pa_s[SDRE_DEMAND_HISTORY]; /**< dP_L_d/dt (Pa/s) */
+    double spool_V[SDRE_DEMAND_HISTORY];                 /**< ve_d (V) */
+    double spool_rate_V_s[SDRE_DEMAND_HISTORY];          /**< dve_d/dt (V/s) */
+    double spool_acceleration_V_s2[SDRE_DEMAND_HISTORY]; /**< d2ve_d/dt2 (V/s^2) */
+    uint32_t newest;           /**< index of the newest entry */
+    bool primed;               /**< the history holds entries (false after init and after a
+                                    refused reference: the next entry fills all of it) */
+} sdre_demand_memory;
+
 /** Controller state. Caller-owned; treat the fields as read-only. */
 typedef struct sdre_controller {
     sdre_controller_config cfg;
@@ -332,8 +361,9 @@ typedef struct sdre_controller {
     sdre_gain_ws ws;                     /**< the law's gain workspace */
     sdre_adaptation adaptation;          /**< tracking: the inverse's flow-gain estimates */
     sdre_force_observer force_observer;  /**< the specimen-force estimate */
-    double estimate_lag_s[3];            /**< tracking: lags of the position, pressure and
-                                              spool estimates (s), from the configuration */
+    sdre_model_params inverse_model;     /**< tracking: the model with the adapted valve
+                                              fields (sdre_adaptation_write()) */
+    sdre_demand_memory demand;           /**< tracking: the demand's lags and history */
     /* The supervisor's memory. */
     double last_time_s;                  /**< last accepted tick time (s) */
     bool has_time;                       /**< last_time_s holds an accepted time */
@@ -365,7 +395,8 @@ void sdre_controller_config_default(sdre_controller_config *cfg);
  *         r <= 0, q < 0, tick <= 0, filter bandwidths not in (0, 0.5/tick), empty ranges, safe
  *         value outside the DAC range, a supervisor threshold negative or not finite, a block of
  *         0 ticks, residual_rel outside [0, 1), an action outside sdre_fault_action, a stop
- *         deceleration or forgetting time not > 0); otherwise the status of the nominal gain
+ *         deceleration or forgetting time not > 0, in the tracking mode a lead and filter lags
+ *         beyond the demand's history, SDRE_DEMAND_HISTORY); otherwise the status of the nominal gain
  *         (SDRE_NOT_STABILIZABLE, SDRE_NO_CONVERGENCE). @p c must not be stepped unless SDRE_OK.
  */
 sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_config *cfg);

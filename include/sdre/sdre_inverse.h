@@ -124,6 +124,7 @@ typedef struct sdre_inverse_output {
     double command_V;           /**< u_ff (V) */
     double load_pressure_rate[2]; /**< dP_L_d/dt (Pa/s) and d2P_L_d/dt2 (Pa/s^2): P_L_d a
                                        short time h away is P_L + h (P' + h P''/2) */
+    double spool_acceleration_V_s2; /**< d2ve_d/dt2 (V/s^2) */
     double load_flow_m3_s;      /**< Q_L the motion asks of the valve (m^3/s) */
     bool in_deadband_blend;     /**< the opening is inside the dead-band blend */
     bool pressure_limited;      /**< |P_L| was compressed (the motion needs more than the knee) */

@@ -192,39 +192,57 @@ static void test_inverse_with_specimen(void **state)
 
 static void test_demand_with_specimen(void **state)
 {
-    /* Tracking: P_L_d grows by F/A_p plus the ramp dF/dt carried to the pressure's time; the
-     * paper's law ignores the specimen; a non-finite force is a setpoint fault. */
+    /* Tracking along a sine stepped at 1 kHz, with the force ramp F(t) = F0 + F1 t the observer
+     * would report at each tick: P_L_d grows by F/A_p at the pressure estimate's time, the tick
+     * less its lag (the history's entries are taken at tick + lead with F carried there as a
+     * ramp, and the cubic interpolation of a ramp is exact); y_d is the specimen's no concern;
+     * u_ff grows; a non-finite force is a setpoint fault; the paper's law ignores the specimen. */
     sdre_controller_config cfg;
-    double lags[SDRE_DEMAND_LAGS];
-    const sdre_setpoint sp = {0.01, 0.05, 0.3, -2.0, -10.0, 40.0};
+    sdre_demand_memory plain_memory, loaded_memory;
+    const sdre_sine gen = {0.01, 0.5, 0.0};
     const double x[SDRE_MODEL_N] = {0.05, 0.01, 1e5, 0.0, 1.0};
-    const double force[2] = {4000.0, 0.0};
-    const double ramp[2] = {4000.0, 1e5};
+    const double f0 = 4000.0, f1 = 1e5;
     const double bad[2] = {(double)NAN, 0.0};
+    sdre_setpoint sp;
     sdre_demand plain, loaded;
+    double t = 0.0, lag_p;
+    int n;
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.mode = SDRE_MODE_TRACKING;
-    sdre_demand_lags(&cfg, lags);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, lags, &sp, x, &plain), 0u);
-    assert_int_equal(
-        sdre_demand_from_setpoint_loaded(&cfg, &cfg.model, lags, &sp, force, x, &loaded), 0u);
-    ASSERT_CLOSE(loaded.x_d[SDRE_X_PL] - plain.x_d[SDRE_X_PL], 4000.0 / cfg.model.piston_area_m2,
-                 1e-9, 0.0);
+    sdre_demand_init(&cfg, &plain_memory);
+    sdre_demand_init(&cfg, &loaded_memory);
+    {
+        const double alpha = 1.0 - exp(-2.0 * PI * cfg.pressure_filter_hz * TICK);
+        lag_p = (1.0 - alpha) / alpha * TICK;
+    }
+    for (n = 0; n < 20; ++n) {
+        t = 0.2 + n * TICK;
+        sdre_sine_setpoint(&gen, t, &sp);
+        assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &plain_memory, &sp, NULL, x,
+                                                   &plain),
+                         0u);
+        {
+            const double now[2] = {f0 + f1 * t, f1};
+            assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &loaded_memory, &sp,
+                                                       now, x, &loaded),
+                             0u);
+        }
+    }
+    ASSERT_CLOSE(loaded.x_d[SDRE_X_PL] - plain.x_d[SDRE_X_PL],
+                 (f0 + f1 * (t - lag_p)) / cfg.model.piston_area_m2, 1e-9, 0.0);
     assert_true(loaded.x_d[SDRE_X_Y] == plain.x_d[SDRE_X_Y]);
     assert_true(loaded.u_ff_V > plain.u_ff_V);
-    /* P_L_d is the pressure at the tick less the pressure estimate's lag: F - dF/dt lag */
     assert_int_equal(
-        sdre_demand_from_setpoint_loaded(&cfg, &cfg.model, lags, &sp, ramp, x, &loaded), 0u);
-    ASSERT_CLOSE(loaded.x_d[SDRE_X_PL] - plain.x_d[SDRE_X_PL],
-                 (4000.0 - 1e5 * lags[SDRE_DEMAND_LAG_PRESSURE]) / cfg.model.piston_area_m2,
-                 1e-9, 0.0);
-    assert_int_equal(
-        sdre_demand_from_setpoint_loaded(&cfg, &cfg.model, lags, &sp, bad, x, &loaded),
+        sdre_demand_from_setpoint(&cfg, &cfg.model, &loaded_memory, &sp, bad, x, &loaded),
         SDRE_FAULT_SETPOINT);
     cfg.mode = SDRE_MODE_PAPER;
-    assert_int_equal(
-        sdre_demand_from_setpoint_loaded(&cfg, &cfg.model, lags, &sp, force, x, &loaded), 0u);
+    {
+        const double now[2] = {f0, f1};
+        assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, &loaded_memory, &sp, now, x,
+                                                   &loaded),
+                         0u);
+    }
     assert_true(loaded.x_d[SDRE_X_PL] == 0.0 && loaded.u_ff_V == 0.0);
 }
 

@@ -203,7 +203,14 @@ static void test_adaptation_skips(void **state)
 
 /* ---- demand ---------------------------------------------------------------------------- */
 
-static const double k_lags[SDRE_DEMAND_LAGS] = {0.002, 0.001, 0.002};
+/* One tick of the demand from a history at rest (a controller's first tick). */
+static uint32_t demand_once(const sdre_controller_config *cfg, const sdre_setpoint *sp,
+                            const double x[SDRE_MODEL_N], sdre_demand *d)
+{
+    sdre_demand_memory m;
+    sdre_demand_init(cfg, &m);
+    return sdre_demand_from_setpoint(cfg, &cfg->model, &m, sp, NULL, x, d);
+}
 static const double k_x[SDRE_MODEL_N] = {0.0, 0.01, 0.0, 0.0, 0.0};
 
 static void assert_hold(const sdre_demand *d, double position_m)
@@ -224,35 +231,35 @@ static void test_tracking_demand_not_representable(void **state)
     cfg.mode = SDRE_MODE_TRACKING;
     assert_true(cfg.feedforward_lead_s > 0.0);
     /* a sane reference: no fault */
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d), 0u);
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d), 0u);
     /* each higher derivative non-finite */
     sp.acceleration_m_s2 = (double)NAN;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     sp.acceleration_m_s2 = 0.0;
     sp.jerk_m_s3 = (double)INFINITY;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     sp.jerk_m_s3 = 0.0;
     sp.snap_m_s4 = (double)NAN;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     sp.snap_m_s4 = 0.0;
     sp.crackle_m_s5 = -(double)INFINITY;
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     /* finite, but shifted half a tick ahead y'''' = snap + crackle dt overflows */
     sp.snap_m_s4 = DBL_MAX;
     sp.crackle_m_s5 = DBL_MAX;
     memset(&d, 0x5a, sizeof d);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     assert_hold(&d, sp.position_m);
     /* finite ahead (snap - crackle dt), overflowing at the spool filter's lag behind */
     sp.snap_m_s4 = -DBL_MAX;
     sp.crackle_m_s5 = DBL_MAX;
     memset(&d, 0x5a, sizeof d);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, &sp, k_x, &d),
+    assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     assert_hold(&d, sp.position_m);
 }
@@ -268,7 +275,7 @@ static void test_tracking_demand_without_setpoint(void **state)
     sdre_controller_config_default(&cfg);
     cfg.mode = SDRE_MODE_TRACKING;
     memset(&d, 0x5a, sizeof d);
-    assert_int_equal(sdre_demand_from_setpoint(&cfg, &cfg.model, k_lags, NULL, k_x, &d), 0u);
+    assert_int_equal(demand_once(&cfg, NULL, k_x, &d), 0u);
     assert_true(d.x_d[SDRE_X_Y] == k_x[SDRE_X_Y]);
     assert_true(d.x_d[SDRE_X_YDOT] == 0.0 && d.x_d[SDRE_X_VEDOT] == 0.0);
     ASSERT_CLOSE(d.x_d[SDRE_X_PL], 0.0, 0.0, 1e-9);

@@ -244,6 +244,7 @@ def main():
                     help="the measuring caller's frame the region may touch (report etc.), bytes")
     ap.add_argument('--budget-pct', type=float, default=5.0)
     ap.add_argument('--detail', action='store_true', help='per-function table of the worst tick')
+    ap.add_argument('--detail-rows', type=int, default=12, help='functions listed by --detail')
     args = ap.parse_args()
 
     table = load_latency(args.latency)
@@ -335,7 +336,7 @@ def main():
         for group, items in groups.items():
             rec_w, reg_w = max(items, key=lambda it: total(it[1]))
             print(f'\nPer function, costliest measured tick of {group} ({rec_w["label"]}):')
-            for func, (n, c) in sorted(reg_w.by_func.items(), key=lambda kv: -kv[1][1])[:12]:
+            for func, (n, c) in sorted(reg_w.by_func.items(), key=lambda kv: -kv[1][1])[:args.detail_rows]:
                 print(f'  {func:<40} {n:>7} instructions {c:>8} cycles')
             print('  calls: ' + ', '.join(f'{callee}<-{caller} {n}x' for (callee, caller), n in
                                           reg_w.calls.most_common(12)))
