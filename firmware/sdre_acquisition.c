@@ -2,7 +2,6 @@
 #include "sdre_acquisition.h"
 
 #include <math.h>
-#include <string.h>
 
 bool sdre_sensor_cal_valid(const sdre_sensor_cal *cal)
 {
@@ -32,8 +31,17 @@ uint32_t sdre_acquire(const sdre_controller_config *cfg, const sdre_hal *hal,
     sdre_hal_inputs in;
     sdre_hal_status hs;
     uint32_t faults = 0u;
-    (void)memset(m, 0, sizeof *m);
-    (void)memset(&in, 0, sizeof in);
+    /* field by field: two memset calls cost more than the ten stores (docs/wcet.md) */
+    m->position_m = 0.0;
+    m->pressure_a_Pa = 0.0;
+    m->pressure_b_Pa = 0.0;
+    m->spool_V = 0.0;
+    m->estop_pressed = false;
+    in.position_V = 0.0;
+    in.pressure_a_V = 0.0;
+    in.pressure_b_V = 0.0;
+    in.spool_V = 0.0;
+    in.estop_pressed = false;
     hs = hal->ops->read_inputs(hal->ctx, &in);
     if (hs == SDRE_HAL_OVERRUN) {
         return SDRE_FAULT_OVERRUN;

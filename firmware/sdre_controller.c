@@ -197,7 +197,7 @@ sdre_status sdre_controller_init(sdre_controller *c, const sdre_controller_confi
     }
     (void)memcpy(c->state, cfg->nominal_state, sizeof c->state);
     c->has_time = false;
-    sdre_supervisor_restart(&c->sup);
+    sdre_supervisor_restart(cfg, &c->sup);
     return SDRE_OK;
 }
 
@@ -210,7 +210,7 @@ static void restart_supervision(sdre_controller *c)
     c->implausible_ticks = 0u;
     sdre_estimator_restart(&c->estimator); /* the filters restart from the next valid reading */
     sdre_force_observer_restart(&c->force_observer);
-    sdre_supervisor_restart(&c->sup);
+    sdre_supervisor_restart(&c->cfg, &c->sup);
     (void)memcpy(c->sup.frozen_anchor_SI, kept.frozen_anchor_SI, sizeof c->sup.frozen_anchor_SI);
     (void)memcpy(c->sup.frozen_run, kept.frozen_run, sizeof c->sup.frozen_run);
     (void)memcpy(c->sup.frozen_primed, kept.frozen_primed, sizeof c->sup.frozen_primed);
@@ -291,7 +291,8 @@ static void fill_report(sdre_tick_report *report, const sdre_controller *c, doub
                         const sdre_demand *demand, const sdre_law_output *law,
                         const sdre_hal_outputs *out, sdre_tick_outcome outcome)
 {
-    (void)memset(report, 0, sizeof *report);
+    /* every field written below, no memset call first (test_controller: a report filled with
+     * a pattern keeps none of it) */
     report->time_s = time_s;
     report->position_m = meas->position_m;
     report->pressure_a_Pa = meas->pressure_a_Pa;
@@ -344,7 +345,16 @@ sdre_tick_outcome sdre_controller_step(sdre_controller *c, const sdre_hal *hal, 
     }
     cfg = &c->cfg;
     ++c->ticks;
-    (void)memset(&law, 0, sizeof law); /* defined on every path, also where the law does not run */
+    /* defined on every path, also where the law does not run (by fields: no memset call) */
+    law.gain[0] = 0.0;
+    law.gain[1] = 0.0;
+    law.gain[2] = 0.0;
+    law.gain[3] = 0.0;
+    law.gain[4] = 0.0;
+    law.gain_status = SDRE_OK;
+    law.u_unlimited_V = 0.0;
+    law.u_V = 0.0;
+    law.saturated = false;
 
     /* Acquisition: the tick's time and readings; the frozen-reading check sees every reading,
      * also while a fault is latched, so that a reset knows whether a channel lives again. */

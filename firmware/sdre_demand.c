@@ -79,6 +79,8 @@ static void hermite_plan(const sdre_controller_config *cfg, double lag_s, uint32
 void sdre_demand_init(const sdre_controller_config *cfg, sdre_demand_memory *m)
 {
     (void)memset(m, 0, sizeof *m); /* not primed: the first tick fills the history */
+    /* the model and the inverse's configuration were checked with the controller's */
+    (void)sdre_inverse_plan_init(&cfg->model, &cfg->inverse, &m->inverse_plan);
     estimate_lags(cfg, m->lag_s);
     taylor_powers(cfg->feedforward_lead_s, m->lead_powers);
     taylor_powers(-m->lag_s[SDRE_DEMAND_LAG_POSITION], m->position_powers);
@@ -101,15 +103,17 @@ static void reference_at_lead(const sdre_setpoint *sp, const double c[SDRE_FLAT_
     out->y[5] = d5;
 }
 
-/* One entry of the history between its neighbours `older` and `older` - 1 ticks back. */
-static double interpolate(const sdre_demand_memory *m, const double value[SDRE_DEMAND_HISTORY],
-                          const double rate[SDRE_DEMAND_HISTORY], int which)
+/* The cubic Hermite interpolation with the weights w of an entry's value and rate v0, r0 and
+ * of the next newer one's v1, r1. */
+static double hermite(const double w[4], double v0, double r0, double v1, double r1)
 {
-    const uint32_t old = (m->newest + SDRE_DEMAND_HISTORY - m->older[which]) %
-                         SDRE_DEMAND_HISTORY;
-    const uint32_t next = (old + 1u) % SDRE_DEMAND_HISTORY;
-    const double *w = m->weight[which];
-    return w[0] * value[old] + w[1] * rate[old] + w[2] * value[next] + w[3] * rate[next];
+    return w[0] * v0 + w[1] * r0 + w[2] * v1 + w[3] * r1;
+}
+
+/* Index of the entry `back` ticks before the newest. */
+static uint32_t entry_back(const sdre_demand_memory *m, uint32_t back)
+{
+    return (m->newest + SDRE_DEMAND_HISTORY - back) % SDRE_DEMAND_HISTORY;
 }
 
 /* The next entry of the history: the inverse at the lead. The first after init or a refused
@@ -161,7 +165,7 @@ static bool tracking_demand(const sdre_controller_config *cfg, const sdre_model_
         jet[1] = force[1];
     }
     /* model and cfg->inverse were checked at init; the adapted flow gains stay positive */
-    if (sdre_inverse_compute_trusted(model, &cfg->inverse, &ref, jet, &inv) ==
+    if (sdre_inverse_compute_trusted(model, &cfg->inverse, &m->inverse_plan, &ref, jet, &inv) ==
             SDRE_INVERSE_INVALID_INPUT ||
         !isfinite(inv.command_V)) {
         return false;
@@ -172,9 +176,21 @@ static bool tracking_demand(const sdre_controller_config *cfg, const sdre_model_
                           sp->jerk_m_s3 * c[2] + sp->snap_m_s4 * c[3] + sp->crackle_m_s5 * c[4];
     d->x_d[SDRE_X_Y] = sp->position_m + sp->velocity_m_s * c[1] + sp->acceleration_m_s2 * c[2] +
                        sp->jerk_m_s3 * c[3] + sp->snap_m_s4 * c[4] + sp->crackle_m_s5 * c[5];
-    d->x_d[SDRE_X_PL] = interpolate(m, m->load_pressure_Pa, m->load_pressure_rate_Pa_s, 0);
-    d->x_d[SDRE_X_VEDOT] = interpolate(m, m->spool_rate_V_s, m->spool_acceleration_V_s2, 1);
-    d->x_d[SDRE_X_VE] = interpolate(m, m->spool_V, m->spool_rate_V_s, 1);
+    {
+        /* P_L_d, vedot_d and ve_d between the two entries that bracket their lags */
+        const uint32_t p0 = entry_back(m, m->older[0]);
+        const uint32_t p1 = (p0 + 1u) % SDRE_DEMAND_HISTORY;
+        const uint32_t s0 = entry_back(m, m->older[1]);
+        const uint32_t s1 = (s0 + 1u) % SDRE_DEMAND_HISTORY;
+        d->x_d[SDRE_X_PL] = hermite(m->weight[0], m->load_pressure_Pa[p0],
+                                    m->load_pressure_rate_Pa_s[p0], m->load_pressure_Pa[p1],
+                                    m->load_pressure_rate_Pa_s[p1]);
+        d->x_d[SDRE_X_VEDOT] = hermite(m->weight[1], m->spool_rate_V_s[s0],
+                                       m->spool_acceleration_V_s2[s0], m->spool_rate_V_s[s1],
+                                       m->spool_acceleration_V_s2[s1]);
+        d->x_d[SDRE_X_VE] = hermite(m->weight[1], m->spool_V[s0], m->spool_rate_V_s[s0],
+                                    m->spool_V[s1], m->spool_rate_V_s[s1]);
+    }
     /* a finite setpoint's series can still leave the stroke or overflow (y^(5) near DBL_MAX) */
     return fabs(d->x_d[SDRE_X_Y]) <= cfg->stroke_limit_m && isfinite(d->x_d[SDRE_X_YDOT]) &&
            isfinite(d->x_d[SDRE_X_PL]) && isfinite(d->x_d[SDRE_X_VEDOT]) &&

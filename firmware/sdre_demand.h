@@ -28,6 +28,8 @@ typedef struct sdre_demand {
 bool sdre_demand_history_fits(const sdre_controller_config *cfg);
 
 /** @brief @p m for the configuration @p cfg (checked by the caller; @p m fully written): the
+ *         inverse's plan for cfg->model (the model handed to sdre_demand_from_setpoint() may
+ *         differ from it only in the fields the adaptation changes), the
  *         estimators' lags (the position and spool filters' 2 / w, the pressure recursion's
  *         (1 - alpha) / alpha ticks), the Taylor powers at the lead and at the position's lag,
  *         the interpolation of the pressure's and the spool's lags, and an empty history (the

@@ -241,6 +241,39 @@ static double jet_sign(jet a)
     return 0.0;
 }
 
+/* The plan of checked parameters and configuration. */
+static void plan_fill(const sdre_model_params *p, const sdre_inverse_config *cfg,
+                      sdre_inverse_plan *plan)
+{
+    plan->inv_smoothing_speed_s_m = 1.0 / cfg->friction_smoothing_speed_m_s;
+    plan->inv_smoothing_accel_s2_m = 1.0 / cfg->friction_smoothing_acceleration_m_s2;
+    plan->friction_N = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
+    plan->inv_piston_area_m2 = 1.0 / p->piston_area_m2;
+    plan->compliance_m3_Pa = p->chamber_volume_m3 / (2.0 * p->bulk_modulus_Pa);
+    plan->pressure_limit_Pa = cfg->pressure_limit_fraction * p->supply_pressure_Pa;
+    plan->pressure_knee_Pa = cfg->saturation_knee_fraction * plan->pressure_limit_Pa;
+    plan->inv_root_supply = 1.0 / sdre_sqrt(p->supply_pressure_Pa);
+    plan->valve_time_s = cfg->deadband_valve_time_constants /
+                         (p->valve_damping * p->valve_natural_freq_rad_s);
+    plan->inv_natural_freq_s = 1.0 / p->valve_natural_freq_rad_s;
+}
+
+sdre_status sdre_inverse_plan_init(const sdre_model_params *p, const sdre_inverse_config *cfg,
+                                   sdre_inverse_plan *plan)
+{
+    sdre_inverse_config defaults;
+    if (cfg == NULL) {
+        sdre_inverse_config_default(&defaults);
+        cfg = &defaults;
+    }
+    if (p == NULL || plan == NULL || sdre_model_params_check(p) != SDRE_OK ||
+        sdre_inverse_config_check(cfg) != SDRE_OK) {
+        return SDRE_INVALID_INPUT;
+    }
+    plan_fill(p, cfg, plan);
+    return SDRE_OK;
+}
+
 static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
                         sdre_inverse_output *out)
 {
@@ -255,12 +288,14 @@ static void rest_output(const sdre_model_params *p, bool params_ok, double y0,
 /* The inverse; with check false the model and the configuration are taken as valid (the
  * controller checked both once, at init: sdre_inverse_internal.h). */
 static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_inverse_config *cfg,
+                                   const sdre_inverse_plan *plan,
                                    const sdre_flat_reference *ref, const double *specimen_N,
                                    sdre_inverse_output *out, bool check)
 {
     sdre_inverse_config defaults;
+    sdre_inverse_plan checked_plan;
     const double *y;
-    double f[4], fs, w, spool_limit, ve0, u_raw, u;
+    double f[4], fs, spool_limit, ve0, u_raw, u;
     const jet unit = {{1.0, 0.0, 0.0, 0.0}}; /* the constant 1 */
     jet z, fric, pl_raw, pl, q, abs_pl, inv_root, open, ve_raw, ve_dev, ve;
     bool params_ok, limited_p, limited_ve, limited_u, blend;
@@ -295,15 +330,19 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         rest_output(p, params_ok, y[0], out);
         return SDRE_INVERSE_INVALID_INPUT;
     }
+    if (check) {
+        plan_fill(p, cfg, &checked_plan);
+        plan = &checked_plan;
+    }
 
     /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s) + F, to order 3 (uses y^(5)); F the
      * specimen's force jet, when given. */
-    fs = p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N;
+    fs = plan->friction_N;
     {
         /* z = y'/v_s with v_s = v_s0 sqrt(1 + (y''/a_s)^2): 1/v_s as a jet in y'' (uses y^(5)),
          * h(s) = (1 + s^2)^(-1/2) and its derivatives at s = y''/a_s. */
-        const double inv_a_s = 1.0 / cfg->friction_smoothing_acceleration_m_s2;
-        const double inv_v0 = 1.0 / cfg->friction_smoothing_speed_m_s;
+        const double inv_a_s = plan->inv_smoothing_accel_s2_m;
+        const double inv_v0 = plan->inv_smoothing_speed_s_m;
         const double sc = y[2] * inv_a_s;
         const double inv_u = 1.0 / (1.0 + sc * sc);
         const double h = sdre_sqrt(inv_u);
@@ -328,8 +367,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     }
     fric = jet_compose(f, z);
     {
-        /* one division a call, not one per order: divisions are the costly flops of a tick */
-        const double inv_area = 1.0 / p->piston_area_m2;
+        const double inv_area = plan->inv_piston_area_m2;
         for (k = 0; k < 4; ++k) {
             const double load = specimen_N != NULL ? specimen_N[k] : 0.0;
             pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
@@ -337,15 +375,12 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
                           inv_area;
         }
     }
-    {
-        const double limit = cfg->pressure_limit_fraction * p->supply_pressure_Pa;
-        limited_p = soft_limit(pl_raw.d[0], cfg->saturation_knee_fraction * limit, limit, f);
-    }
+    limited_p = soft_limit(pl_raw.d[0], plan->pressure_knee_Pa, plan->pressure_limit_Pa, f);
     pl = jet_compose(f, pl_raw);
 
     /* (9): Q_L = A_p y' + V_0/(2 beta) P_L', orders 0..2. */
     {
-        const double compliance = p->chamber_volume_m3 / (2.0 * p->bulk_modulus_Pa);
+        const double compliance = plan->compliance_m3_Pa;
         for (k = 0; k < 3; ++k) {
             q.d[k] = p->piston_area_m2 * y[k + 1] + compliance * pl.d[k + 1];
         }
@@ -389,9 +424,8 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         /* The widest blend grows with the rigid-body flow rate A_p |y''| so that the crossing
          * lasts at least deadband_valve_time_constants valve time constants 1/(zeta w): a
          * faster turn gets a wider blend instead of a spool step the valve cannot make. */
-        const double valve_time_s = cfg->deadband_valve_time_constants /
-                                    (p->valve_damping * p->valve_natural_freq_rad_s);
-        const double inv_root_ps = 1.0 / sdre_sqrt(p->supply_pressure_Pa);
+        const double valve_time_s = plan->valve_time_s;
+        const double inv_root_ps = plan->inv_root_supply;
         const double rigid = 0.5 * valve_time_s * p->piston_area_m2 * fabs(y[2]) * inv_root_ps;
         double widest = cfg->deadband_blend_flow_m3_s * inv_root_ps;
         const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;
@@ -413,9 +447,8 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     ve.d[0] += ve0;
 
     /* (12) inverted: k_e u = ve''/w^2 + (2 zeta/w) ve' + ve - v_e0. */
-    w = p->valve_natural_freq_rad_s;
     {
-        const double inv_w = 1.0 / w;
+        const double inv_w = plan->inv_natural_freq_s;
         u_raw = ((ve.d[2] * inv_w + 2.0 * p->valve_damping * ve.d[1]) * inv_w + ve.d[0] - ve0) /
                 p->valve_input_gain;
     }
@@ -461,7 +494,7 @@ sdre_inverse_status sdre_inverse_compute(const sdre_model_params *p,
                                          const sdre_flat_reference *ref,
                                          sdre_inverse_output *out)
 {
-    return inverse(p, cfg, ref, NULL, out, true);
+    return inverse(p, cfg, NULL, ref, NULL, out, true);
 }
 
 sdre_inverse_status sdre_inverse_compute_loaded(const sdre_model_params *p,
@@ -470,14 +503,15 @@ sdre_inverse_status sdre_inverse_compute_loaded(const sdre_model_params *p,
                                                 const double specimen_force[4],
                                                 sdre_inverse_output *out)
 {
-    return inverse(p, cfg, ref, specimen_force, out, true);
+    return inverse(p, cfg, NULL, ref, specimen_force, out, true);
 }
 
 sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
                                                  const sdre_inverse_config *cfg,
+                                                 const sdre_inverse_plan *plan,
                                                  const sdre_flat_reference *ref,
                                                  const double specimen_force[4],
                                                  sdre_inverse_output *out)
 {
-    return inverse(p, cfg, ref, specimen_force, out, false);
+    return inverse(p, cfg, plan, ref, specimen_force, out, false);
 }

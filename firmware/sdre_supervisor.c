@@ -234,9 +234,7 @@ uint32_t sdre_supervisor_check_residual(const sdre_controller_config *cfg,
                 if (b == 0u) {
                     s->residual_fast_m = e;
                 } else {
-                    const double block_s = (double)block_ticks[b] * cfg->tick_s;
-                    s->residual_slow_m =
-                        exp(-block_s / cfg->residual_slow_tau_s) * s->residual_slow_m + e;
+                    s->residual_slow_m = s->residual_slow_decay * s->residual_slow_m + e;
                 }
             }
             s->residual_fault = fabs(s->residual_fast_m) > cfg->residual_abs_m ||
@@ -319,11 +317,22 @@ static double inside_stroke(const sdre_controller_config *cfg, double position_m
     return position_m > limit ? limit : (position_m < -limit ? -limit : position_m);
 }
 
+/* A setpoint at rest at position_m. Field by field: a memset call costs more than the six
+ * stores (docs/wcet.md). */
+static void at_rest(double position_m, sdre_setpoint *buf)
+{
+    buf->position_m = position_m;
+    buf->velocity_m_s = 0.0;
+    buf->acceleration_m_s2 = 0.0;
+    buf->jerk_m_s3 = 0.0;
+    buf->snap_m_s4 = 0.0;
+    buf->crackle_m_s5 = 0.0;
+}
+
 static const sdre_setpoint *hold_at(const sdre_controller_config *cfg, double position_m,
                                     sdre_setpoint *buf)
 {
-    (void)memset(buf, 0, sizeof *buf);
-    buf->position_m = inside_stroke(cfg, position_m);
+    at_rest(inside_stroke(cfg, position_m), buf);
     return buf;
 }
 
@@ -352,7 +361,7 @@ const sdre_setpoint *sdre_supervisor_reference(const sdre_controller_config *cfg
             s->stop_velocity_m_s = s->has_reference ? s->last_reference_m_s : 0.0;
         }
         v = s->stop_velocity_m_s;
-        (void)memset(buf, 0, sizeof *buf);
+        at_rest(0.0, buf);
         if (v != 0.0) {
             const double dv = cfg->stop_deceleration_m_s2 * dt;
             const double v_new = fabs(v) > dv ? v - (v > 0.0 ? dv : -dv) : 0.0;
@@ -406,8 +415,12 @@ const sdre_setpoint *sdre_supervisor_reference(const sdre_controller_config *cfg
             s->phase = SDRE_PHASE_FOLLOW; /* the demand holds, or rejects the setpoint */
             return sp;
         }
-        *buf = *sp;
-        buf->position_m += offset;
+        buf->position_m = sp->position_m + offset;
+        buf->velocity_m_s = sp->velocity_m_s;
+        buf->acceleration_m_s2 = sp->acceleration_m_s2;
+        buf->jerk_m_s3 = sp->jerk_m_s3;
+        buf->snap_m_s4 = sp->snap_m_s4;
+        buf->crackle_m_s5 = sp->crackle_m_s5;
         /* the offset closes at the start-up speed; its rate enters the reference's velocity */
         if (fabs(offset) > step) {
             s->approach_offset_m = offset - (offset > 0.0 ? step : -step);
@@ -434,11 +447,14 @@ void sdre_supervisor_note_reference(sdre_supervisor_state *s, double position_m,
     s->has_reference = true;
 }
 
-void sdre_supervisor_restart(sdre_supervisor_state *s)
+void sdre_supervisor_restart(const sdre_controller_config *cfg, sdre_supervisor_state *s)
 {
     (void)memset(s, 0, sizeof *s);
     s->phase = SDRE_PHASE_STARTUP_HOLD;
     s->hold_pending = true;
+    /* the forgetting of a drift block, once per configuration: no exp() in a tick */
+    s->residual_slow_decay = exp(-(double)cfg->residual_drift_block_ticks * cfg->tick_s /
+                                 cfg->residual_slow_tau_s);
 }
 
 sdre_tick_outcome sdre_supervisor_outputs(const sdre_controller_config *cfg,

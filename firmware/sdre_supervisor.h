@@ -145,8 +145,9 @@ sdre_tick_outcome sdre_supervisor_outputs(const sdre_controller_config *cfg,
                                           uint32_t faults_latched, const sdre_law_output *law,
                                           sdre_supervisor_state *s, sdre_hal_outputs *out);
 
-/** @brief Restart the detectors' runs and windows and the start-up sequence (init, reset). */
-void sdre_supervisor_restart(sdre_supervisor_state *s);
+/** @brief Restart the detectors' runs and windows and the start-up sequence (init, reset), and
+ *         set what @p cfg fixes for them (the drift residual's forgetting). */
+void sdre_supervisor_restart(const sdre_controller_config *cfg, sdre_supervisor_state *s);
 
 #ifdef __cplusplus
 }

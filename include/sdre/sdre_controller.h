@@ -133,6 +133,8 @@ typedef struct sdre_supervisor_state {
     bool frozen_primed[SDRE_CHANNEL_COUNT];       /**< the channel's anchor holds a reading */
     double residual_fast_m;      /**< the last short block's residual: the position reading's
                                       motion beyond the interval the flow implies (m) */
+    double residual_slow_decay;  /**< the forgetting of one long block,
+                                      exp(-block / cfg.residual_slow_tau_s) (-) */
     double residual_slow_m;      /**< the long blocks' residuals summed with forgetting over
                                       cfg.residual_slow_tau_s (m) */
     double block_start_position_m[2]; /**< position reading at the start of the current short
@@ -327,7 +329,9 @@ typedef struct sdre_tick_report {
 /** Ticks the tracking demand remembers. In the tracking mode the feed-forward's lead plus the
  *  lag of the spool's or of the pressure's estimate must stay below SDRE_DEMAND_HISTORY - 1
  *  ticks (sdre_controller_init() refuses it otherwise): at the defaults 2.6 ticks; at 1 kHz
- *  a spool filter down to 22 Hz and a pressure filter down to 11 Hz. */
+ *  with the default lead a spool filter down to 22 Hz and a pressure filter down to 11 Hz (a
+ *  tracking loop's filters sit far above: 150 and 100 Hz). A power of two: the ring's index
+ *  arithmetic is a mask, not a division. */
 #define SDRE_DEMAND_HISTORY 16
 
 /** The tracking demand's memory (firmware/sdre_demand.c): what the configuration fixes, and the
@@ -335,6 +339,7 @@ typedef struct sdre_tick_report {
  *  inverse at its tick plus the feed-forward's lead (the one evaluation of the tick); the
  *  entries at an estimate's lag are interpolated from them. */
 typedef struct sdre_demand_memory {
+    sdre_inverse_plan inverse_plan; /**< the inverse's constants for the configured model */
     double lag_s[3];           /**< lags of the position, pressure and spool estimates (s) */
     double lead_powers[6];     /**< lead^k / k!: the setpoint's Taylor series at the lead */
     double position_powers[6]; /**< (-lag)^k / k! at the position estimate's lag */

@@ -167,6 +167,31 @@ sdre_inverse_status sdre_inverse_compute_loaded(const sdre_model_params *p,
                                                 const double specimen_force[4],
                                                 sdre_inverse_output *out);
 
+/** The constants of an evaluation that depend on the configuration and on the model's fields
+ *  the adaptation leaves alone (friction, piston, oil, supply, valve dynamics): its divisions
+ *  and a square root, computed once by sdre_inverse_plan_init() instead of every tick. */
+typedef struct sdre_inverse_plan {
+    double inv_smoothing_speed_s_m;      /**< 1 / friction_smoothing_speed_m_s (s/m) */
+    double inv_smoothing_accel_s2_m;     /**< 1 / friction_smoothing_acceleration_m_s2 (s^2/m) */
+    double friction_N;                   /**< F_c + mu N (N) */
+    double inv_piston_area_m2;           /**< 1 / A_p (1/m^2) */
+    double compliance_m3_Pa;             /**< V_0 / (2 beta) (m^3/Pa) */
+    double pressure_limit_Pa;            /**< pressure_limit_fraction P_s (Pa) */
+    double pressure_knee_Pa;             /**< saturation_knee_fraction of that (Pa) */
+    double inv_root_supply;              /**< 1 / sqrt(P_s) (Pa^-0.5) */
+    double valve_time_s;                 /**< deadband_valve_time_constants / (zeta w) (s) */
+    double inv_natural_freq_s;           /**< 1 / w (s) */
+} sdre_inverse_plan;
+
+/**
+ * @brief The plan of the inverse for the model @p p and the configuration @p cfg (NULL: the
+ *        defaults); @p plan is fully written on SDRE_OK.
+ * @return SDRE_OK; SDRE_INVALID_INPUT for NULL @p p or @p plan, or parameters or a
+ *         configuration that fail their checks (@p plan untouched).
+ */
+sdre_status sdre_inverse_plan_init(const sdre_model_params *p, const sdre_inverse_config *cfg,
+                                   sdre_inverse_plan *plan);
+
 #ifdef __cplusplus
 }
 #endif

@@ -434,6 +434,58 @@ static void test_report_of_a_safe_tick(void **state)
     assert_false(rep.saturated);
 }
 
+/* The field of the report still holds the fill pattern: not written by the tick. */
+#define ASSERT_WRITTEN(rep, field)                                                                 \
+    do {                                                                                           \
+        unsigned char pattern_[sizeof((rep).field)];                                               \
+        memset(pattern_, 0x5a, sizeof pattern_);                                                   \
+        if (memcmp(&(rep).field, pattern_, sizeof pattern_) == 0) {                                \
+            fail_msg("report field %s not written", #field);                                       \
+        }                                                                                          \
+    } while (0)
+
+static void assert_report_written(const sdre_tick_report *r)
+{
+    int i;
+    ASSERT_WRITTEN(*r, time_s);
+    ASSERT_WRITTEN(*r, position_m);
+    ASSERT_WRITTEN(*r, pressure_a_Pa);
+    ASSERT_WRITTEN(*r, pressure_b_Pa);
+    ASSERT_WRITTEN(*r, spool_V);
+    for (i = 0; i < SDRE_MODEL_N; ++i) {
+        ASSERT_WRITTEN(*r, state[i]);
+        ASSERT_WRITTEN(*r, reference[i]);
+        ASSERT_WRITTEN(*r, gain[i]);
+    }
+    ASSERT_WRITTEN(*r, u_unlimited_V);
+    ASSERT_WRITTEN(*r, u_V);
+    ASSERT_WRITTEN(*r, gain_status);
+    ASSERT_WRITTEN(*r, faults);
+    ASSERT_WRITTEN(*r, outcome);
+    ASSERT_WRITTEN(*r, saturated);
+    ASSERT_WRITTEN(*r, action);
+    ASSERT_WRITTEN(*r, phase);
+    ASSERT_WRITTEN(*r, position_residual_m[0]);
+    ASSERT_WRITTEN(*r, position_residual_m[1]);
+    ASSERT_WRITTEN(*r, specimen_force_estimate_N);
+}
+
+static void test_report_fully_written(void **state)
+{
+    /* The tick writes every field of the report, on a closed-loop tick and on a safe one: the
+     * caller's buffer, filled with a pattern, keeps none of it (the report has no memset). */
+    fixture *f = (fixture *)*state;
+    sdre_tick_report rep;
+    sdre_setpoint sp = {0.015, 0.0, 0.0, 0.0, 0.0, 0.0};
+    memset(&rep, 0x5a, sizeof rep);
+    assert_int_not_equal(sdre_controller_step(&f->ctl, &f->hal, 0.0, &sp, &rep), SDRE_TICK_SAFE);
+    assert_report_written(&rep);
+    f->dbl.in.pressure_b_V = (double)NAN;
+    memset(&rep, 0x5a, sizeof rep);
+    assert_int_equal(sdre_controller_step(&f->ctl, &f->hal, 0.001, &sp, &rep), SDRE_TICK_SAFE);
+    assert_report_written(&rep);
+}
+
 static void test_non_finite_command(void **state)
 {
     /* A held gain that overflows the command (injected: no valid configuration produces one)
@@ -636,6 +688,7 @@ int main(void)
         cmocka_unit_test_setup(test_frozen_position_sensor, setup),
         cmocka_unit_test_setup(test_deadband_compensation, setup),
         cmocka_unit_test_setup(test_report_of_a_safe_tick, setup),
+        cmocka_unit_test_setup(test_report_fully_written, setup),
         cmocka_unit_test_setup(test_non_finite_command, setup),
         cmocka_unit_test(test_config_validation),
         cmocka_unit_test_setup(test_startup_sequence, setup),

@@ -210,6 +210,7 @@ static void test_history_fits(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.mode = SDRE_MODE_TRACKING;
+    assert_int_equal(SDRE_DEMAND_HISTORY, 16);
     cfg.spool_filter_hz = 2.0 / (2.0 * PI * (14.4e-3)); /* 14.9 ticks back */
     assert_true(sdre_demand_history_fits(&cfg));
     cfg.spool_filter_hz = 2.0 / (2.0 * PI * (14.6e-3)); /* 15.1 ticks back */
@@ -219,9 +220,9 @@ static void test_history_fits(void **state)
     assert_int_equal(sdre_controller_init(&c, &cfg), SDRE_OK);
     sdre_controller_config_default(&cfg);
     cfg.mode = SDRE_MODE_TRACKING;
-    cfg.pressure_filter_hz = 5.0; /* (1 - alpha)/alpha = 31 ticks */
+    cfg.pressure_filter_hz = 9.0; /* (1 - alpha)/alpha = 17.2 ticks */
     assert_false(sdre_demand_history_fits(&cfg));
-    cfg.pressure_filter_hz = 12.0;
+    cfg.pressure_filter_hz = 12.0; /* 12.8 ticks, 13.3 with the lead */
     assert_true(sdre_demand_history_fits(&cfg));
 }
 

@@ -4,6 +4,7 @@
  * valve equation (12); rest, the dead-band crossing, the limiters and the statuses. */
 #include "test_util.h"
 #include "sdre_inverse.h"
+#include "sdre_inverse_internal.h"
 
 #include <string.h>
 
@@ -547,6 +548,60 @@ static void test_config_and_names(void **state)
     assert_string_equal(sdre_inverse_status_name(SDRE_INVERSE_STATUS_COUNT), "unknown");
 }
 
+static void test_plan(void **state)
+{
+    /* The plan's constants against their definitions, its refusals, and the trusted evaluation
+     * with a plan the same to the bit as the checked one, also for a model whose adapted
+     * fields (flow gains, edges, valve gain) differ from the plan's model. */
+    sdre_model_params p, adapted;
+    sdre_inverse_config cfg;
+    sdre_inverse_plan plan, untouched;
+    const sdre_flat_reference refs[3] = {{{0.01, 0.05, 0.3, -2.0, -10.0, 40.0}},
+                                         {{-0.02, -0.2, 1.5, 8.0, -30.0, 100.0}},
+                                         {{0.0, 1e-4, -0.5, 0.0, 2.0, 0.0}}};
+    const double force[4] = {3000.0, -2e4, 0.0, 0.0};
+    int i;
+    (void)state;
+    sdre_model_params_default(&p);
+    sdre_inverse_config_default(&cfg);
+    assert_int_equal(sdre_inverse_plan_init(&p, &cfg, &plan), SDRE_OK);
+    ASSERT_CLOSE(plan.inv_piston_area_m2 * p.piston_area_m2, 1.0, 1e-15, 0.0);
+    ASSERT_CLOSE(plan.inv_root_supply * sqrt(p.supply_pressure_Pa), 1.0, 1e-15, 0.0);
+    ASSERT_CLOSE(plan.compliance_m3_Pa, p.chamber_volume_m3 / (2.0 * p.bulk_modulus_Pa), 1e-15,
+                 0.0);
+    ASSERT_CLOSE(plan.pressure_knee_Pa,
+                 cfg.saturation_knee_fraction * cfg.pressure_limit_fraction * p.supply_pressure_Pa,
+                 1e-15, 0.0);
+    ASSERT_CLOSE(plan.valve_time_s * p.valve_damping * p.valve_natural_freq_rad_s,
+                 cfg.deadband_valve_time_constants, 1e-15, 0.0);
+    memset(&untouched, 0x5a, sizeof untouched);
+    plan = untouched;
+    assert_int_equal(sdre_inverse_plan_init(NULL, &cfg, &plan), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_plan_init(&p, &cfg, NULL), SDRE_INVALID_INPUT);
+    cfg.command_limit_V = 0.0;
+    assert_int_equal(sdre_inverse_plan_init(&p, &cfg, &plan), SDRE_INVALID_INPUT);
+    sdre_inverse_config_default(&cfg);
+    p.piston_area_m2 = -1.0;
+    assert_int_equal(sdre_inverse_plan_init(&p, &cfg, &plan), SDRE_INVALID_INPUT);
+    assert_memory_equal(&plan, &untouched, sizeof plan);
+    sdre_model_params_default(&p);
+    assert_int_equal(sdre_inverse_plan_init(&p, NULL, &plan), SDRE_OK); /* the defaults */
+    adapted = p;
+    adapted.flow_gain_pos *= 1.3;
+    adapted.flow_gain_neg *= 0.8;
+    adapted.deadband_pos_V *= 1.1;
+    adapted.valve_input_gain *= 0.9;
+    for (i = 0; i < 3; ++i) {
+        sdre_inverse_output checked, trusted;
+        memset(&checked, 0, sizeof checked);
+        memset(&trusted, 0, sizeof trusted);
+        assert_int_equal(sdre_inverse_compute_loaded(&adapted, &cfg, &refs[i], force, &checked),
+                         sdre_inverse_compute_trusted(&adapted, &cfg, &plan, &refs[i], force,
+                                                      &trusted));
+        assert_memory_equal(&checked, &trusted, sizeof checked);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -558,6 +613,7 @@ int main(void)
         cmocka_unit_test(test_pressure_limiter_consistent),
         cmocka_unit_test(test_invalid_and_extreme_inputs),
         cmocka_unit_test(test_config_and_names),
+        cmocka_unit_test(test_plan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

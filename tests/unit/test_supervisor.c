@@ -246,7 +246,7 @@ static void test_frozen_readings(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.frozen_ticks = 10u;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.01, 3e6, 2e6, 1.0);
     /* the priming tick and 9 more repeats: alive; the 10th repeat: all four frozen */
     for (k = 0; k < 10u; ++k) {
@@ -295,7 +295,7 @@ static void test_residual(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     /* at rest with the spool in the dead band: no flow, no residual, however long */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.01, 3e6, 3e6, 0.2);
     for (k = 0; k < 3000u; ++k) {
         assert_int_equal(sdre_supervisor_check_residual(&cfg, &m, &s), 0u);
@@ -310,7 +310,7 @@ static void test_residual(void **state)
     assert_true(k < cfg.residual_block_ticks);
     ASSERT_CLOSE(s.residual_fast_m, 1.2e-3 - cfg.residual_noise_m, 1e-9, 0.0);
     /* ... a jump of 1.1 mm does not */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.01, 3e6, 3e6, 0.2);
     for (k = 0; k < 100u; ++k) {
         (void)sdre_supervisor_check_residual(&cfg, &m, &s);
@@ -321,7 +321,7 @@ static void test_residual(void **state)
     }
     /* moving exactly at the model's flow speed k_q (ve - v_ep) sqrt(P_s - |P_L|) / A_p with the
      * spool at 2 V and P_L = 1 MPa: explained, for 3 s */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     y = -0.1;
     set_meas(&m, y, 3.5e6, 2.5e6, 2.0);
     for (k = 0; k < 3000u; ++k) {
@@ -331,7 +331,7 @@ static void test_residual(void **state)
     /* a reading that does not move while the valve passes flow: 30 % below the least flow the
      * allowance explains, k_q (1 - 0.35) (ve - 1.35 v_ep), the residual grows 1 mm in
      * 1e-3 / (0.65 k_q (2 - 0.5805) sqrt(5e6) / 0.01) = 8.1 ms: the first block's end */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.0, 3.5e6, 2.5e6, 2.0);
     for (k = 0; k < 100u; ++k) {
         if (sdre_supervisor_check_residual(&cfg, &m, &s) != 0u) {
@@ -344,13 +344,13 @@ static void test_residual(void **state)
      * allowance 0.17 mm, summed with forgetting lambda = exp(-0.2 / 1): 1 mm/s gives
      * 30 um per block, a sum that never passes 1 mm; 2 mm/s gives 0.23 mm per block, a sum
      * 0.23 (1 - lambda^n) / (1 - lambda) that passes 1 mm at the 8th block (n > 7.7) */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.0, 3e6, 3e6, 0.2);
     for (k = 0; k < 4000u; ++k) {
         m.position_m = 0.001 * 1e-3 * k;
         assert_int_equal(sdre_supervisor_check_residual(&cfg, &m, &s), 0u);
     }
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     fault_tick = 0u;
     for (k = 0; k < 4000u; ++k) {
         m.position_m = 0.002 * 1e-3 * k;
@@ -362,7 +362,7 @@ static void test_residual(void **state)
     assert_int_equal(fault_tick, 8u * cfg.residual_drift_block_ticks);
     /* a load-pressure step the reading of position does not follow: V_0 / (2 beta A_p) dP_L of
      * squeeze, 2e-10 m/Pa x 1e6 Pa = 0.2 mm, inside the allowance; the sum is that much */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.0, 3e6, 3e6, 0.2);
     for (k = 0; k < cfg.residual_block_ticks; ++k) {
         (void)sdre_supervisor_check_residual(&cfg, &m, &s);
@@ -387,7 +387,7 @@ static void test_limits(void **state)
     uint32_t k;
     (void)state;
     sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     /* following error beyond 25 mm for 100 ticks; the 100th tick latches */
     for (k = 1; k < cfg.following_error_ticks; ++k) {
         assert_int_equal(sdre_supervisor_check_limits(&cfg, x, -0.0251, &s), 0u);
@@ -445,7 +445,7 @@ static void test_reference_sequence(void **state)
     uint32_t k;
     (void)state;
     sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     memset(&sp, 0, sizeof sp);
     sp.position_m = 0.03;
     /* start-up: hold the measured 10 mm for startup_hold_s (20 ticks) */
@@ -473,7 +473,7 @@ static void test_reference_sequence(void **state)
     r = sdre_supervisor_reference(&cfg, SDRE_ACTION_HOLD, x, &sp, &s, &buf);
     assert_true(r->position_m == 0.029 && r->velocity_m_s == 0.0 && s.phase == SDRE_PHASE_HOLD);
     /* STOP from 0.2 m/s at 2 m/s^2: 100 ticks to rest over v^2 / (2 a) = 10 mm, then a hold */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     sdre_supervisor_note_reference(&s, 0.0, 0.2);
     for (k = 1; k <= 100u; ++k) {
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_STOP, x, &sp, &s, &buf);
@@ -491,7 +491,7 @@ static void test_reference_sequence(void **state)
     ASSERT_CLOSE(r->position_m, 0.01, 1e-9, 0.0);
     /* a setpoint beyond the stroke during the approach passes as it is (the demand rejects it,
      * the offset must not hide it) */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     cfg.startup_hold_s = 0.0;
     x[SDRE_X_Y] = 0.0;
     sp.position_m = 0.01;
@@ -502,17 +502,17 @@ static void test_reference_sequence(void **state)
     sp.position_m = 0.0;
     cfg.startup_hold_s = 0.02;
     /* a hold beyond the soft stroke holds at the limit */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     x[SDRE_X_Y] = 0.195;
     r = sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf);
     assert_true(r->position_m == cfg.stroke_limit_m);
     /* no approach configured: the setpoint as soon as the hold ends */
     cfg.startup_hold_s = 0.0;
     cfg.startup_speed_m_s = 0.0;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     assert_true(sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf) == &sp);
     /* SAFE: the setpoint passes (the law does not run) and the sequence waits */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     assert_true(sdre_supervisor_reference(&cfg, SDRE_ACTION_SAFE, x, &sp, &s, &buf) == &sp);
     assert_int_equal(s.phase, SDRE_PHASE_STARTUP_HOLD);
 }
@@ -526,7 +526,7 @@ static void test_slew_limit(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.command_slew_V_per_s = 1000.0; /* 1 V per tick */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     memset(&law, 0, sizeof law);
     law.gain_status = SDRE_OK;
     law.u_V = 5.0;
@@ -549,6 +549,32 @@ static void test_slew_limit(void **state)
     assert_true(out.valve_V == 9.0);
 }
 
+static void test_residual_forgetting(void **state)
+{
+    /* The long blocks' sum forgets by exp(-block / tau) per block (closed form, set once at
+     * restart): a sum of 1 mm followed by one block at rest (spool in the dead band, no flow,
+     * no motion: residual 0) is exp(-block / tau) mm after it. */
+    sdre_controller_config cfg;
+    sdre_supervisor_state s;
+    sdre_measurement m;
+    uint32_t k;
+    double decay;
+    (void)state;
+    sdre_controller_config_default(&cfg);
+    cfg.residual_slow_tau_s = 2.5;
+    sdre_supervisor_restart(&cfg, &s);
+    decay = exp(-(double)cfg.residual_drift_block_ticks * cfg.tick_s / 2.5);
+    ASSERT_CLOSE(s.residual_slow_decay, decay, 1e-15, 0.0);
+    assert_true(decay > 0.5 && decay < 0.99);
+    set_meas(&m, 0.01, 3e6, 3e6, 0.2);
+    (void)sdre_supervisor_check_residual(&cfg, &m, &s); /* primes */
+    s.residual_slow_m = 1e-3;
+    for (k = 0; k < cfg.residual_drift_block_ticks; ++k) {
+        (void)sdre_supervisor_check_residual(&cfg, &m, &s);
+    }
+    ASSERT_CLOSE(s.residual_slow_m, 1e-3 * decay, 1e-12, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -561,6 +587,7 @@ int main(void)
         cmocka_unit_test(test_actions_and_names),
         cmocka_unit_test(test_frozen_readings),
         cmocka_unit_test(test_residual),
+        cmocka_unit_test(test_residual_forgetting),
         cmocka_unit_test(test_limits),
         cmocka_unit_test(test_reference_sequence),
         cmocka_unit_test(test_slew_limit),

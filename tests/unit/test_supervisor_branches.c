@@ -77,7 +77,7 @@ static void test_limit_runs_end(void **state)
     const double x[SDRE_MODEL_N] = {0.0, 0.05, 0.0, 0.0, 1.0};
     (void)state;
     sdre_controller_config_default(&cfg);
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     cfg.load_pressure_limit_Pa = 1e6;
     cfg.load_pressure_ticks = 3u;
     set_meas(&m, 0.0, 4e6, 1e6, 1.0);
@@ -117,7 +117,7 @@ static void test_limit_runs_end(void **state)
 static void fresh(sdre_controller_config *cfg, sdre_supervisor_state *s, sdre_setpoint *sp)
 {
     sdre_controller_config_default(cfg);
-    sdre_supervisor_restart(s);
+    sdre_supervisor_restart(cfg, s);
     memset(sp, 0, sizeof *sp);
 }
 
@@ -199,7 +199,7 @@ static void test_last_approach_step(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.startup_hold_s = 0.0;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     memset(&sp, 0, sizeof sp);
     sp.position_m = 0.01 + 3e-5;
     sp.velocity_m_s = 0.001;
@@ -223,7 +223,7 @@ static void test_approach_from_above(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.startup_hold_s = 0.0;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     memset(&sp, 0, sizeof sp);
     sp.position_m = 0.01;
     r = sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf);
@@ -245,7 +245,7 @@ static void test_approach_clipped_by_the_stroke(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.startup_hold_s = 0.0;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     memset(&sp, 0, sizeof sp);
     sp.position_m = 0.185;
     sp.velocity_m_s = 4.0;
@@ -270,7 +270,7 @@ static void test_null_and_non_finite_setpoints(void **state)
     memset(&sp, 0, sizeof sp);
     /* NULL during the hold: the hold runs its time (20 x 1e-3 s add up to just above 0.02 s),
      * then the demand holds (FOLLOW, NULL) */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     for (k = 0; k < 19u; ++k) {
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, NULL, &s, &buf);
         assert_true(r == &buf && r->position_m == 0.01);
@@ -280,7 +280,7 @@ static void test_null_and_non_finite_setpoints(void **state)
     assert_int_equal(s.phase, SDRE_PHASE_FOLLOW);
     /* NULL during the approach: FOLLOW, NULL */
     cfg.startup_hold_s = 0.0;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     sp.position_m = 0.05;
     (void)sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf);
     assert_int_equal(s.phase, SDRE_PHASE_APPROACH);
@@ -289,13 +289,13 @@ static void test_null_and_non_finite_setpoints(void **state)
     assert_int_equal(s.phase, SDRE_PHASE_FOLLOW);
     /* a non-finite position when the approach starts: no offset, the setpoint passes as it
      * is (the demand rejects it) */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     sp.position_m = (double)NAN;
     assert_true(sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf) == &sp);
     assert_true(s.approach_offset_m == 0.0);
     assert_int_equal(s.phase, SDRE_PHASE_FOLLOW);
     /* a non-finite velocity during the approach: the same */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     sp.position_m = 0.05;
     (void)sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, x, &sp, &s, &buf);
     sp.velocity_m_s = (double)INFINITY;
@@ -305,7 +305,7 @@ static void test_null_and_non_finite_setpoints(void **state)
     {
         const double below[SDRE_MODEL_N] = {0.0, -0.3, 0.0, 0.0, 1.0};
         cfg.startup_hold_s = 0.02;
-        sdre_supervisor_restart(&s);
+        sdre_supervisor_restart(&cfg, &s);
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_INDICATE, below, &sp, &s, &buf);
         assert_true(r->position_m == -cfg.stroke_limit_m);
         r = sdre_supervisor_reference(&cfg, SDRE_ACTION_HOLD, below, &sp, &s, &buf);
@@ -348,7 +348,7 @@ static void test_residual_without_headroom(void **state)
     cfg.residual_drift_block_ticks = 1000u;
     cfg.residual_noise_m = 0.0;
     cfg.residual_abs_m = 1e-4;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.0, 7e6, 0.0, 3.0);
     assert_int_equal(sdre_supervisor_check_residual(&cfg, &m, &s), 0u); /* primes */
     assert_int_equal(sdre_supervisor_check_residual(&cfg, &m, &s), 0u);
@@ -356,7 +356,7 @@ static void test_residual_without_headroom(void **state)
     assert_int_equal(sdre_supervisor_check_residual(&cfg, &m, &s), SDRE_FAULT_POSITION_RESIDUAL);
     ASSERT_CLOSE(s.residual_fast_m, 0.001, 1e-12, 0.0);
     /* the other side of the supply pressure: the same */
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(&cfg, &s);
     set_meas(&m, 0.0, 0.0, 6.5e6, -3.0);
     (void)sdre_supervisor_check_residual(&cfg, &m, &s);
     (void)sdre_supervisor_check_residual(&cfg, &m, &s);
@@ -387,7 +387,7 @@ static void test_outputs_without_memory(void **state)
     /* a rising command is limited like a falling one: 1 V per tick from -5 V */
     {
         sdre_supervisor_state s;
-        sdre_supervisor_restart(&s);
+        sdre_supervisor_restart(&cfg, &s);
         law.u_V = -5.0;
         (void)sdre_supervisor_outputs(&cfg, 0u, &law, &s, &out);
         law.u_V = 5.0;
@@ -417,7 +417,7 @@ static bool residual_latches(const sdre_controller_config *cfg, double ve_V, dou
     sdre_measurement m;
     bool latched = false;
     int k;
-    sdre_supervisor_restart(&s);
+    sdre_supervisor_restart(cfg, &s);
     for (k = 0; k <= ticks; ++k) {
         set_meas(&m, speed_m_s * (double)k * cfg->tick_s, 3e6, 3e6, ve_V);
         latched = latched || sdre_supervisor_check_residual(cfg, &m, &s) != 0u;

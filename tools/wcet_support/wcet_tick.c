@@ -59,9 +59,16 @@ typedef struct buffer_hal {
     sdre_hal_outputs out;
 } buffer_hal;
 
+/* Field by field, as a board's HAL fills the inputs from its converters (a struct copy here
+ * would be a memcpy call, a cost of this harness, not of the tick). */
 static sdre_hal_status buffer_read(void *ctx, sdre_hal_inputs *in)
 {
-    *in = ((buffer_hal *)ctx)->in;
+    const sdre_hal_inputs *from = &((buffer_hal *)ctx)->in;
+    in->position_V = from->position_V;
+    in->pressure_a_V = from->pressure_a_V;
+    in->pressure_b_V = from->pressure_b_V;
+    in->spool_V = from->spool_V;
+    in->estop_pressed = from->estop_pressed;
     return SDRE_HAL_OK;
 }
 
