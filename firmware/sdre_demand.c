@@ -44,7 +44,7 @@ static double ticks_back(const sdre_controller_config *cfg, double lag_s)
 bool sdre_demand_history_fits(const sdre_controller_config *cfg)
 {
     double lag_s[SDRE_DEMAND_LAGS];
-    const double last = (double)(SDRE_DEMAND_HISTORY - 1);
+    const double last = (double)SDRE_DEMAND_HISTORY - 1.0;
     estimate_lags(cfg, lag_s);
     return ticks_back(cfg, lag_s[SDRE_DEMAND_LAG_PRESSURE]) < last &&
            ticks_back(cfg, lag_s[SDRE_DEMAND_LAG_SPOOL]) < last;
@@ -123,7 +123,7 @@ static uint32_t entry_back(const sdre_demand_memory *m, uint32_t back)
 static void remember(sdre_demand_memory *m, const sdre_inverse_output *inv)
 {
     const uint32_t slot = (m->newest + 1u) % SDRE_DEMAND_HISTORY;
-    const uint32_t count = m->primed ? 1u : (uint32_t)SDRE_DEMAND_HISTORY;
+    const uint32_t count = m->primed ? 1u : SDRE_DEMAND_HISTORY;
     uint32_t i;
     m->newest = slot;
     m->primed = true;
@@ -216,6 +216,7 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
 {
     const bool tracking = cfg->mode == SDRE_MODE_TRACKING;
     sdre_setpoint hold;
+    const sdre_setpoint *target = sp;
     hold_demand(sp != NULL ? sp->position_m : x[SDRE_X_Y], d);
     if (sp != NULL) {
         d->x_d[SDRE_X_YDOT] = sp->velocity_m_s;
@@ -235,13 +236,13 @@ uint32_t sdre_demand_from_setpoint(const sdre_controller_config *cfg,
         hold.jerk_m_s3 = 0.0;
         hold.snap_m_s4 = 0.0;
         hold.crackle_m_s5 = 0.0;
-        sp = &hold;
+        target = &hold;
     }
-    if (!(isfinite(sp->acceleration_m_s2) && isfinite(sp->jerk_m_s3) &&
-          isfinite(sp->snap_m_s4) && isfinite(sp->crackle_m_s5)) ||
-        !tracking_demand(cfg, inverse_model, m, sp, specimen_force, d)) {
+    if (!(isfinite(target->acceleration_m_s2) && isfinite(target->jerk_m_s3) &&
+          isfinite(target->snap_m_s4) && isfinite(target->crackle_m_s5)) ||
+        !tracking_demand(cfg, inverse_model, m, target, specimen_force, d)) {
         m->primed = false;
-        hold_demand(sp->position_m, d);
+        hold_demand(target->position_m, d);
         return SDRE_FAULT_SETPOINT;
     }
     return 0u;

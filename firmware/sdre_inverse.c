@@ -262,15 +262,16 @@ sdre_status sdre_inverse_plan_init(const sdre_model_params *p, const sdre_invers
                                    sdre_inverse_plan *plan)
 {
     sdre_inverse_config defaults;
-    if (cfg == NULL) {
+    const sdre_inverse_config *use = cfg;
+    if (use == NULL) {
         sdre_inverse_config_default(&defaults);
-        cfg = &defaults;
+        use = &defaults;
     }
     if (p == NULL || plan == NULL || sdre_model_params_check(p) != SDRE_OK ||
-        sdre_inverse_config_check(cfg) != SDRE_OK) {
+        sdre_inverse_config_check(use) != SDRE_OK) {
         return SDRE_INVALID_INPUT;
     }
-    plan_fill(p, cfg, plan);
+    plan_fill(p, use, plan);
     return SDRE_OK;
 }
 
@@ -294,6 +295,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
 {
     sdre_inverse_config defaults;
     sdre_inverse_plan checked_plan;
+    const sdre_inverse_plan *constants;
     const double *y;
     double f[4], fs, spool_limit, ve0, u_raw, u;
     const jet unit = {{1.0, 0.0, 0.0, 0.0}}; /* the constant 1 */
@@ -332,17 +334,17 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     }
     if (check) {
         plan_fill(p, cfg, &checked_plan);
-        plan = &checked_plan;
     }
+    constants = check ? &checked_plan : plan;
 
     /* (7): A_p P_L = m y'' + sigma y' + F_s tanh(y'/v_s) + F, to order 3 (uses y^(5)); F the
      * specimen's force jet, when given. */
-    fs = plan->friction_N;
+    fs = constants->friction_N;
     {
         /* z = y'/v_s with v_s = v_s0 sqrt(1 + (y''/a_s)^2): 1/v_s as a jet in y'' (uses y^(5)),
          * h(s) = (1 + s^2)^(-1/2) and its derivatives at s = y''/a_s. */
-        const double inv_a_s = plan->inv_smoothing_accel_s2_m;
-        const double inv_v0 = plan->inv_smoothing_speed_s_m;
+        const double inv_a_s = constants->inv_smoothing_accel_s2_m;
+        const double inv_v0 = constants->inv_smoothing_speed_s_m;
         const double sc = y[2] * inv_a_s;
         const double inv_u = 1.0 / (1.0 + sc * sc);
         const double h = sdre_sqrt(inv_u);
@@ -367,7 +369,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     }
     fric = jet_compose(f, z);
     {
-        const double inv_area = plan->inv_piston_area_m2;
+        const double inv_area = constants->inv_piston_area_m2;
         for (k = 0; k < 4; ++k) {
             const double load = specimen_N != NULL ? specimen_N[k] : 0.0;
             pl_raw.d[k] = (p->mass_kg * y[k + 2] + p->viscous_friction_Ns_m * y[k + 1] +
@@ -375,12 +377,12 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
                           inv_area;
         }
     }
-    limited_p = soft_limit(pl_raw.d[0], plan->pressure_knee_Pa, plan->pressure_limit_Pa, f);
+    limited_p = soft_limit(pl_raw.d[0], constants->pressure_knee_Pa, constants->pressure_limit_Pa, f);
     pl = jet_compose(f, pl_raw);
 
     /* (9): Q_L = A_p y' + V_0/(2 beta) P_L', orders 0..2. */
     {
-        const double compliance = plan->compliance_m3_Pa;
+        const double compliance = constants->compliance_m3_Pa;
         for (k = 0; k < 3; ++k) {
             q.d[k] = p->piston_area_m2 * y[k + 1] + compliance * pl.d[k + 1];
         }
@@ -424,8 +426,8 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         /* The widest blend grows with the rigid-body flow rate A_p |y''| so that the crossing
          * lasts at least deadband_valve_time_constants valve time constants 1/(zeta w): a
          * faster turn gets a wider blend instead of a spool step the valve cannot make. */
-        const double valve_time_s = plan->valve_time_s;
-        const double inv_root_ps = plan->inv_root_supply;
+        const double valve_time_s = constants->valve_time_s;
+        const double inv_root_ps = constants->inv_root_supply;
         const double rigid = 0.5 * valve_time_s * p->piston_area_m2 * fabs(y[2]) * inv_root_ps;
         double widest = cfg->deadband_blend_flow_m3_s * inv_root_ps;
         const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;
@@ -448,7 +450,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
 
     /* (12) inverted: k_e u = ve''/w^2 + (2 zeta/w) ve' + ve - v_e0. */
     {
-        const double inv_w = plan->inv_natural_freq_s;
+        const double inv_w = constants->inv_natural_freq_s;
         u_raw = ((ve.d[2] * inv_w + 2.0 * p->valve_damping * ve.d[1]) * inv_w + ve.d[0] - ve0) /
                 p->valve_input_gain;
     }

@@ -332,7 +332,7 @@ typedef struct sdre_tick_report {
  *  with the default lead a spool filter down to 22 Hz and a pressure filter down to 11 Hz (a
  *  tracking loop's filters sit far above: 150 and 100 Hz). A power of two: the ring's index
  *  arithmetic is a mask, not a division. */
-#define SDRE_DEMAND_HISTORY 16
+#define SDRE_DEMAND_HISTORY 16u
 
 /** The tracking demand's memory (firmware/sdre_demand.c): what the configuration fixes, and the
  *  model inverse's spool and pressure states of the last SDRE_DEMAND_HISTORY ticks, each the

@@ -190,14 +190,14 @@ static void test_tracking_demand_lags(void **state)
     {
         sdre_flat_reference ref;
         sdre_inverse_output inv;
-        int k;
+        uint32_t k;
         sine_reference(a, w, 0.6 + cfg.feedforward_lead_s, &ref);
         (void)sdre_inverse_compute(&cfg.model, &cfg.inverse, &ref, &inv);
         ASSERT_CLOSE(d.x_d[SDRE_X_VE], inv.state[SDRE_X_VE], 1e-8, 1e-3);
         ASSERT_CLOSE(d.x_d[SDRE_X_PL], inv.state[SDRE_X_PL], 1e-8, 1e3);
         for (k = 0; k < SDRE_DEMAND_HISTORY; ++k) {
             assert_true(m.spool_V[k] == m.spool_V[m.newest]);
-            assert_true(k == (int)m.newest || m.spool_rate_V_s[k] == 0.0);
+            assert_true(k == m.newest || m.spool_rate_V_s[k] == 0.0);
         }
     }
 }
@@ -210,7 +210,7 @@ static void test_history_fits(void **state)
     (void)state;
     sdre_controller_config_default(&cfg);
     cfg.mode = SDRE_MODE_TRACKING;
-    assert_int_equal(SDRE_DEMAND_HISTORY, 16);
+    assert_int_equal(SDRE_DEMAND_HISTORY, 16u);
     cfg.spool_filter_hz = 2.0 / (2.0 * PI * (14.4e-3)); /* 14.9 ticks back */
     assert_true(sdre_demand_history_fits(&cfg));
     cfg.spool_filter_hz = 2.0 / (2.0 * PI * (14.6e-3)); /* 15.1 ticks back */
