@@ -513,7 +513,8 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
         om.friction_N =
             mp->coulomb_friction_N + mp->guide_friction_coeff * mp->guide_normal_load_N;
         om.stick_speed_m_s = cfg->controller.force_observer_stick_m_s;
-        /* out of memory: reported with the files; a refused model leaves no cycle */
+        /* out of memory: reported with the files; a refused model leaves the offline figures
+         * null beside the controller's */
         (void)sdre_sim_cycles_finish_offline(&cycles, &om, cfg->rig.tick_s);
     }
     if (result->outcome == SDRE_SIM_SIL_BAD_CONFIG) {

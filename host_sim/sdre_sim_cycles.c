@@ -471,6 +471,7 @@ bool sdre_sim_cycles_finish_offline(sdre_sim_cycles *c, const sdre_sim_offline_m
 {
     const size_t n = c->run_count;
     double *buffer = NULL;
+    bool estimated = false;
     bool ok = true;
     size_t i;
     if (n >= 3u) {
@@ -478,25 +479,26 @@ bool sdre_sim_cycles_finish_offline(sdre_sim_cycles *c, const sdre_sim_offline_m
         buffer = (double *)malloc(4u * n * sizeof(double));
         if (buffer == NULL) {
             c->out_of_memory = true;
-            ok = false;
         } else {
             for (i = 0; i < n; ++i) {
                 buffer[i] = c->run[i].position_m;
             }
-            ok = sdre_sim_offline_force(buffer, c->run_pressure_Pa, n, tick_s,
-                                        SDRE_SIM_OFFLINE_HALF_WIDTH,
-                                        SDRE_SIM_OFFLINE_STICK_SIDE, m, buffer + 2u * n,
-                                        buffer + n) == SDRE_OK;
+            estimated = sdre_sim_offline_force(buffer, c->run_pressure_Pa, n, tick_s,
+                                               SDRE_SIM_OFFLINE_HALF_WIDTH,
+                                               SDRE_SIM_OFFLINE_STICK_SIDE, m, buffer + 2u * n,
+                                               buffer + n) == SDRE_OK;
         }
     }
-    for (i = 0; i < n && ok && n >= 3u; ++i) {
+    /* Without the offline estimate (a refused model, no memory) the cycles are still those of
+     * the controller's force, the offline figures NaN (null in the JSON). */
+    for (i = 0; i < n && ok; ++i) {
         sdre_sim_cycle_sample s = c->run[i];
-        s.offline_force_N = buffer[n + i];
+        s.offline_force_N = estimated ? buffer[n + i] : (double)NAN;
         ok = sdre_sim_cycles_add(c, &s);
     }
     free(buffer);
     sdre_sim_cycles_finish(c);
-    return ok;
+    return ok && (estimated || n < 3u) && !c->out_of_memory;
 }
 
 void sdre_sim_cycles_free(sdre_sim_cycles *c)

@@ -232,7 +232,8 @@ bool sdre_sim_cycles_record(sdre_sim_cycles *c, const sdre_sim_cycle_sample *s,
  *        then every tick through sdre_sim_cycles_add() and sdre_sim_cycles_finish(). Fewer
  *        than 3 ticks: no cycle (the collector's results are then those of no run).
  * @return false when memory ran out (c->out_of_memory set) or the model or tick_s was refused
- *         (no cycle analysed); true otherwise.
+ *         (the cycles are still analysed from the samples' force_N, with offline_force_N NaN:
+ *         the offline figures NaN, null in the JSON); true otherwise.
  */
 bool sdre_sim_cycles_finish_offline(sdre_sim_cycles *c, const sdre_sim_offline_model *m,
                                     double tick_s);

@@ -727,13 +727,20 @@ static void test_collector_offline(void **state)
     fclose(f);
     sdre_sim_cycles_free(&c);
 
-    /* a refused model: no cycle analysed, false */
+    /* a refused model: false, and the cycle is still the controller force's (10 % high), with
+     * the offline figures NaN and null in the JSON */
     sdre_sim_cycles_init(&c, SDRE_SIM_CYCLES_EXTREME_FRACTION);
-    for (i = 0; i < 10u; ++i) {
+    for (i = 0; i < OFF_N; ++i) {
         sdre_sim_cycle_sample s;
-        memset(&s, 0, sizeof(s));
-        s.full_cycle = true;
+        s.time_s = OFF_TICK * (double)i;
+        s.block = 0;
+        s.cycle = i >= 250u && i < 2250u ? 1 : -1;
+        s.full_cycle = s.cycle >= 0;
         s.position_m = off_y[i];
+        s.force_N = 1.1 * off_f[i];
+        s.offline_force_N = 0.0;
+        s.true_position_m = off_y[i];
+        s.true_force_N = off_f[i];
         assert_true(sdre_sim_cycles_record(&c, &s, off_p[i]));
     }
     {
@@ -741,8 +748,17 @@ static void test_collector_offline(void **state)
         bad.mass_kg = -1.0;
         assert_false(sdre_sim_cycles_finish_offline(&c, &bad, OFF_TICK));
     }
-    assert_int_equal(c.result_count, 0u);
+    assert_int_equal(c.result_count, 1u);
     assert_false(c.out_of_memory);
+    assert_near(c.results[0].measured.k_eff_N_m / c.results[0].truth.k_eff_N_m, 1.1, 1e-9);
+    assert_true(isnan(c.results[0].offline.k_eff_N_m) && isnan(c.results[0].offline.xi_eq));
+    f = tmpfile();
+    assert_non_null(f);
+    sdre_sim_cycles_write_json(f, &c);
+    text = read_all(f);
+    assert_non_null(strstr(text, "\"k_eff_offline_N_m\": null"));
+    free(text);
+    fclose(f);
     sdre_sim_cycles_free(&c);
 }
 
