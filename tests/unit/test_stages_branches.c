@@ -255,7 +255,8 @@ static void test_tracking_demand_not_representable(void **state)
     assert_int_equal(demand_once(&cfg, &sp, k_x, &d),
                      SDRE_FAULT_SETPOINT);
     assert_hold(&d, sp.position_m);
-    /* finite ahead (snap - crackle dt), overflowing at the spool filter's lag behind */
+    /* finite ahead (snap + crackle dt), but the series at the position filter's lag behind
+     * leaves the stroke (snap lag^4/24 of -DBL_MAX): the demand's own check */
     sp.snap_m_s4 = -DBL_MAX;
     sp.crackle_m_s5 = DBL_MAX;
     memset(&d, 0x5a, sizeof d);
