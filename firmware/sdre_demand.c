@@ -164,7 +164,9 @@ static bool tracking_demand(const sdre_controller_config *cfg, const sdre_model_
         jet[0] = force[0] + force[1] * cfg->feedforward_lead_s;
         jet[1] = force[1];
     }
-    /* model and cfg->inverse were checked at init; the adapted flow gains stay positive */
+    /* model and cfg->inverse were checked at init; the adapted flow gains stay positive. The
+     * inverse's command is finite on every status (sdre_inverse.h): its test is a guard that
+     * no test reaches. */
     if (sdre_inverse_compute_trusted(model, &cfg->inverse, &m->inverse_plan, &ref, jet, &inv) ==
             SDRE_INVERSE_INVALID_INPUT ||
         !isfinite(inv.command_V)) {
@@ -191,7 +193,11 @@ static bool tracking_demand(const sdre_controller_config *cfg, const sdre_model_
         d->x_d[SDRE_X_VE] = hermite(m->weight[1], m->spool_V[s0], m->spool_rate_V_s[s0],
                                     m->spool_V[s1], m->spool_rate_V_s[s1]);
     }
-    /* a finite setpoint's series can still leave the stroke or overflow (y^(5) near DBL_MAX) */
+    /* A finite setpoint's series can leave the stroke (y^(5) near DBL_MAX). The other tests are
+     * guards no test reaches: a derivative large enough to overflow ydot_d, or one of the
+     * inverse's rates (its states, command and flow are finite on every status), puts the
+     * position's series beyond the stroke first, and a refused tick starts the history afresh,
+     * so no entry of it is ever interpolated. */
     return fabs(d->x_d[SDRE_X_Y]) <= cfg->stroke_limit_m && isfinite(d->x_d[SDRE_X_YDOT]) &&
            isfinite(d->x_d[SDRE_X_PL]) && isfinite(d->x_d[SDRE_X_VEDOT]) &&
            isfinite(d->x_d[SDRE_X_VE]);
