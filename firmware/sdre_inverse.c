@@ -517,3 +517,37 @@ sdre_inverse_status sdre_inverse_compute_trusted(const sdre_model_params *p,
 {
     return inverse(p, cfg, plan, ref, specimen_force, out, false);
 }
+
+/* A_p v = c sqrt(P_r - sigma v / A_p), the positive root in the form that does not cancel. */
+static double cruising_speed(const sdre_model_params *p, double opening, double free_pressure_Pa)
+{
+    const double area = p->piston_area_m2;
+    const double c2 = opening * opening;
+    const double b = c2 * p->viscous_friction_Ns_m / area;
+    const double c0 = c2 * free_pressure_Pa;
+    return 2.0 * c0 / (b + sdre_sqrt(b * b + 4.0 * area * area * c0));
+}
+
+sdre_status sdre_inverse_speed_capacity(const sdre_model_params *p, double command_V,
+                                        double *rise_m_s, double *fall_m_s)
+{
+    double spool_rise_V, spool_fall_V, free_pressure_Pa;
+    if (p == NULL || rise_m_s == NULL || fall_m_s == NULL ||
+        sdre_model_params_check(p) != SDRE_OK || !sdre_finite_positive(command_V)) {
+        return SDRE_INVALID_INPUT;
+    }
+    spool_rise_V = p->spool_bias_V + p->valve_input_gain * command_V;
+    spool_fall_V = p->spool_bias_V - p->valve_input_gain * command_V;
+    free_pressure_Pa = p->supply_pressure_Pa -
+                       (p->coulomb_friction_N + p->guide_friction_coeff * p->guide_normal_load_N) /
+                           p->piston_area_m2;
+    if (!(spool_rise_V > p->deadband_pos_V) || !(spool_fall_V < p->deadband_neg_V) ||
+        !(free_pressure_Pa > 0.0)) {
+        return SDRE_INVALID_INPUT;
+    }
+    *rise_m_s = cruising_speed(p, p->flow_gain_pos * (spool_rise_V - p->deadband_pos_V),
+                               free_pressure_Pa);
+    *fall_m_s = cruising_speed(p, p->flow_gain_neg * (p->deadband_neg_V - spool_fall_V),
+                               free_pressure_Pa);
+    return SDRE_OK;
+}

@@ -228,3 +228,105 @@ sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, dou
     out->y[5] = acc[5] / (h * h * h * h);
     return SDRE_OK;
 }
+
+/* Position y moved toward target by at most -down or +up. */
+static double step_toward(double from, double target, double down, double up)
+{
+    const double change = target - from;
+    if (change > up) {
+        return from + up;
+    }
+    if (change < -down) {
+        return from - down;
+    }
+    return target;
+}
+
+/* The smoothed reference at sample i: value only (the smoother refuses no time of an
+ * initialised smoother; a finite table gives a finite value). */
+static double smoothed_at(const sdre_trajectory_smoother *s, size_t i)
+{
+    sdre_flat_reference r;
+    const double time_s = s->table.time_s[0] + (double)i * s->table.sample_period_s;
+    r.y[0] = s->table.position_m[i]; /* what a refusal, which cannot happen, would leave */
+    (void)sdre_trajectory_smoother_eval(s, time_s, &r);
+    return r.y[0];
+}
+
+/* One pass over the table of @p s into out (out[i] = table[i] + m_i - Y_i, the header's rule);
+ * out must not be the table. Returns the samples whose correction is not zero. */
+static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, double fall, double *out)
+{
+    const size_t n = s->table.count;
+    double backward = 0.0;
+    size_t i, changed = 0u;
+    /* forward follower of Y into out */
+    out[0] = smoothed_at(s, 0u);
+    for (i = 1u; i < n; ++i) {
+        out[i] = step_toward(out[i - 1u], smoothed_at(s, i), fall, rise);
+    }
+    /* backward follower (in reverse time a rise is a fall), averaged in, the correction added
+     * to the table */
+    for (i = n; i-- > 0u;) {
+        const double y = smoothed_at(s, i);
+        double correction;
+        backward = i + 1u < n ? step_toward(backward, y, rise, fall) : y;
+        /* equal followers (Y inside the limits) leave the sample exactly as it is */
+        correction = out[i] == backward ? 0.0 : 0.5 * (out[i] + backward) - y;
+        out[i] = s->table.position_m[i] + correction;
+        if (correction != 0.0) {
+            ++changed;
+        }
+    }
+    return changed;
+}
+
+sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
+                                        double rise_limit_m_s, double fall_limit_m_s,
+                                        double *shaped_m, double *work_m,
+                                        sdre_trajectory_speed_shaping *report)
+{
+    sdre_trajectory_smoother current;
+    double rise, fall, largest = 0.0;
+    size_t i, n, pass, shifted = 0u, passes = 1u;
+
+    if (smoother == NULL || shaped_m == NULL || work_m == NULL || !smoother->ready ||
+        !(isfinite(rise_limit_m_s) && rise_limit_m_s > 0.0) ||
+        !(isfinite(fall_limit_m_s) && fall_limit_m_s > 0.0) ||
+        shaped_m == smoother->table.position_m || work_m == smoother->table.position_m ||
+        work_m == shaped_m) {
+        return SDRE_INVALID_INPUT;
+    }
+    n = smoother->table.count;
+    rise = rise_limit_m_s * smoother->table.sample_period_s;
+    fall = fall_limit_m_s * smoother->table.sample_period_s;
+
+    if (shaping_pass(smoother, rise, fall, shaped_m) != 0u) {
+        /* the smoothing of the correction lets narrow stretches overshoot the limit: limit the
+         * shaped table's own smoothed reference again, until a pass changes nothing */
+        current = *smoother;
+        current.table.position_m = shaped_m;
+        for (pass = 1u; pass < SDRE_TRAJECTORY_SHAPING_PASSES; ++pass) {
+            ++passes;
+            if (shaping_pass(&current, rise, fall, work_m) == 0u) {
+                break;
+            }
+            (void)memcpy(shaped_m, work_m, n * sizeof(double));
+        }
+    }
+    for (i = 0u; i < n; ++i) {
+        const double shift = fabs(shaped_m[i] - smoother->table.position_m[i]);
+        if (shaped_m[i] != smoother->table.position_m[i]) {
+            ++shifted;
+            if (shift > largest) {
+                largest = shift;
+            }
+        }
+    }
+    if (report != NULL) {
+        report->largest_shift_m = largest;
+        report->shifted_samples = shifted;
+        report->passes = passes;
+    }
+    return SDRE_OK;
+}

@@ -144,6 +144,17 @@ static sdre_sil_option_status set_trajectory_bandwidth(sdre_sil_options *o, cons
     return SDRE_SIL_OPTION_SET;
 }
 
+static sdre_sil_option_status set_speed_shaping(sdre_sil_options *o, const char *v,
+                                                char *message, size_t message_len)
+{
+    double volts;
+    if (!parse_double(v, &volts) || !(volts >= 0.0)) {
+        REFUSE("bad speed-shaping command '%s' (V >= 0, 0 for off)", v);
+    }
+    o->speed_shaping_command_V = volts;
+    return SDRE_SIL_OPTION_SET;
+}
+
 static sdre_sil_option_status set_controller(sdre_sil_options *o, const char *v, char *message,
                                              size_t message_len)
 {
@@ -560,6 +571,12 @@ static const sdre_sil_option option_table[] = {
          SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) ";\n"
      "the file's sample period bounds it)",
      set_trajectory_bandwidth},
+    {"speed-shaping", SDRE_SIL_ARG_NUMBER, "V", false,
+     "tracking, trajectory file: reshape the table to the\n"
+     "model's cruising speed at a command of V volts,\n"
+     "spreading each shortfall before and after it\n"
+     "(default: the DAC's limit, 10 V; 0: off; docs/tracking.md)",
+     set_speed_shaping},
     {"controller", SDRE_SIL_ARG_TEXT, "MODE", false,
      "paper (default): the paper's SDRE law; tracking: model-\n"
      "inverse reference and feed-forward (docs/tracking.md)",
@@ -654,6 +671,7 @@ void sdre_sil_options_default(sdre_sil_options *o)
     o->sil.rig.substeps = 10u;
     o->duration_s = (double)NAN;
     o->trajectory_bandwidth_hz = SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ;
+    o->speed_shaping_command_V = (double)NAN; /* the DAC's limit */
 }
 
 size_t sdre_sil_option_count(void)

@@ -30,6 +30,7 @@ extern "C" {
  *  more and pass more of a record's noise floor into the derivatives (docs/tracking.md). */
 #define SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ 8.0
 
+
 /** Everything the options set. Start from sdre_sil_options_default(). */
 typedef struct sdre_sil_options {
     /** Controller, rig and sine reference of the run. The options write q, r, the position
@@ -42,6 +43,11 @@ typedef struct sdre_sil_options {
     double trajectory_bandwidth_hz;            /**< tracking mode: bandwidth of the trajectory
                                                     file's smoother (Hz, > 0; default
                                                     SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ) */
+    double speed_shaping_command_V;            /**< tracking mode, trajectory file: the
+                                                    table is reshaped to the model's cruising
+                                                    speed at this command (V, > 0; 0: off;
+                                                    NaN, the default: the DAC's limit, the
+                                                    smaller of dac_max_V and -dac_min_V) */
     char protocol_spec[SDRE_SIL_PATH_MAX];     /**< --protocol: a protocol file or
                                                     "qualification:D=..,T=..[,N=..]"
                                                     (sdre_sim_protocol_io.h), "" for none */

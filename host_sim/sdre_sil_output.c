@@ -300,6 +300,12 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
     list[n++] = count("gain_holds", m->gain_holds);
     list[n++] = count("fault_ticks", m->fault_ticks);
     list[n++] = count("saturated_ticks", m->saturated_ticks);
+    list[n++] = number("speed_limit_rise_m_s", r->shaping_rise_limit_m_s);
+    list[n++] = number("speed_limit_fall_m_s", r->shaping_fall_limit_m_s);
+    list[n++] = number("speed_shaping_shift_m", isfinite(r->shaping_rise_limit_m_s)
+                                                    ? r->shaping_largest_shift_m
+                                                    : (double)NAN);
+    list[n++] = count("speed_shaping_samples", r->shaping_shifted_samples);
     list[n++] = count("faults", m->faults);
     list[n++] = number("first_fault_s", m->first_fault_s);
     list[n] = text("fault_names", r->fault_names_text);

@@ -198,6 +198,61 @@ static sdre_sil_run_status smooth_trajectory(const sdre_sil_options *o, sdre_sim
     return SDRE_SIL_RUN_COMPLETED;
 }
 
+/* Tracking mode, a trajectory file: the table reshaped to the model's cruising speed at
+ * o->speed_shaping_command_V (sdre_trajectory_limit_speed(), into a new *shaped array), which
+ * the controller follows through the smoother while the metrics compare with the file
+ * (*target). A file inside that speed is left as it is. BAD_OPTIONS for a command the model
+ * cannot cruise at, SETUP_FAILED out of memory. */
+static sdre_sil_run_status shape_trajectory(const sdre_sil_options *o, sdre_sim_sil_config *cfg,
+                                            sdre_sim_reference *target, double **shaped,
+                                            sdre_sil_result *result, char *message,
+                                            size_t message_len)
+{
+    sdre_trajectory_speed_shaping shaping;
+    double rise_m_s, fall_m_s, *work;
+    /* the default, the DAC's limit: the least shortfall (docs/tracking.md, "Records") */
+    const double command_V = isnan(o->speed_shaping_command_V)
+                                 ? fmin(cfg->controller.dac_max_V, -cfg->controller.dac_min_V)
+                                 : o->speed_shaping_command_V;
+    if (cfg->controller.mode != SDRE_MODE_TRACKING || !cfg->reference.smooth_trajectory ||
+        !(command_V > 0.0)) {
+        return SDRE_SIL_RUN_COMPLETED;
+    }
+    if (sdre_inverse_speed_capacity(&cfg->controller.model, command_V, &rise_m_s, &fall_m_s) !=
+        SDRE_OK) {
+        snprintf(message, message_len,
+                 "--speed-shaping %g V: at that command the model's spool stays in the dead "
+                 "band, or its friction takes the whole supply pressure",
+                 command_V);
+        return SDRE_SIL_RUN_BAD_OPTIONS;
+    }
+    *shaped = (double *)malloc(cfg->reference.trajectory.count * sizeof(double));
+    work = (double *)malloc(cfg->reference.trajectory.count * sizeof(double));
+    if (*shaped == NULL || work == NULL) {
+        free(work);
+        snprintf(message, message_len, "out of memory");
+        return SDRE_SIL_RUN_SETUP_FAILED;
+    }
+    /* the smoother is initialised, so neither call can refuse */
+    (void)sdre_trajectory_limit_speed(&cfg->reference.smoother, rise_m_s, fall_m_s, *shaped,
+                                      work, &shaping);
+    free(work);
+    result->shaping_rise_limit_m_s = rise_m_s;
+    result->shaping_fall_limit_m_s = fall_m_s;
+    result->shaping_largest_shift_m = shaping.largest_shift_m;
+    result->shaping_shifted_samples = shaping.shifted_samples;
+    if (shaping.shifted_samples == 0u) {
+        free(*shaped);
+        *shaped = NULL;
+        return SDRE_SIL_RUN_COMPLETED;
+    }
+    *target = cfg->reference;
+    cfg->reference.trajectory.position_m = *shaped;
+    (void)sdre_sim_reference_smooth(&cfg->reference, o->trajectory_bandwidth_hz);
+    cfg->reference.metrics_target = target;
+    return SDRE_SIL_RUN_COMPLETED;
+}
+
 /* A caller's drive table (o->drive): the controller follows it, the metrics compare with the
  * options' reference, moved to *target. SETUP_FAILED when the tracking mode's smoother refuses
  * the table. */
@@ -373,10 +428,12 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     sdre_sim_sil *work;
     sdre_sil_log log = {NULL, false, 0.0};
     tick_fanout fanout;
-    double *traj_t = NULL, *traj_y = NULL;
+    double *traj_t = NULL, *traj_y = NULL, *traj_shaped = NULL;
     size_t traj_n = 0;
     sdre_sil_run_status status;
     sdre_sim_reference drive_target; /* o->drive: the options' reference, the metrics' target */
+    sdre_sim_reference shaping_target; /* a reshaped trajectory file: the file, the metrics'
+                                          target */
     double t0, wall;
     const bool want_cycles = o->metrics_path[0] != '\0' || o->cycles_csv_path[0] != '\0';
     const bool observed = o->log_path[0] != '\0' || (hooks != NULL && hooks->on_tick != NULL) ||
@@ -387,6 +444,9 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
 
     memset(result, 0, sizeof(*result));
     memset(&drive_target, 0, sizeof drive_target);
+    memset(&shaping_target, 0, sizeof shaping_target);
+    result->shaping_rise_limit_m_s = (double)NAN; /* no shaping until shape_trajectory() */
+    result->shaping_fall_limit_m_s = (double)NAN;
     sdre_sim_cycles_init(&cycles, SDRE_SIM_CYCLES_EXTREME_FRACTION); /* allocates nothing yet */
     *cfg = o->sil;
     if (sdre_model_params_check(&cfg->rig.plant.model) != SDRE_OK) {
@@ -419,9 +479,15 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
             cfg->reference = drive_target;
         }
     }
+    if (status == SDRE_SIL_RUN_COMPLETED && o->drive == NULL) {
+        /* a drive table (sdre-twr) is the corrected reference: not reshaped */
+        status = shape_trajectory(o, cfg, &shaping_target, &traj_shaped, result, message,
+                                  message_len);
+    }
     if (status != SDRE_SIL_RUN_COMPLETED) {
         free(traj_t);
         free(traj_y);
+        free(traj_shaped);
         memset(&cfg->reference.trajectory, 0, sizeof cfg->reference.trajectory);
         memset(&cfg->reference.smoother, 0, sizeof cfg->reference.smoother);
         return status;
@@ -433,6 +499,7 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
         snprintf(message, message_len, "out of memory");
         free(traj_t);
         free(traj_y);
+        free(traj_shaped);
         return SDRE_SIL_RUN_SETUP_FAILED;
     }
     if (o->log_path[0] != '\0') {
@@ -442,6 +509,7 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
             free(work);
             free(traj_t);
             free(traj_y);
+            free(traj_shaped);
             return SDRE_SIL_RUN_SETUP_FAILED;
         }
         setvbuf(log.f, NULL, _IOFBF, 1u << 20);
@@ -487,9 +555,12 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     }
     if (o->drive != NULL) {
         cfg->reference = drive_target; /* the config as the options describe it */
+    } else if (traj_shaped != NULL) {
+        cfg->reference = shaping_target; /* the file, as the options describe it */
     }
     free(traj_t);
     free(traj_y);
+    free(traj_shaped);
     cfg->reference.trajectory.time_s = NULL;
     cfg->reference.trajectory.position_m = NULL;
     cfg->reference.smoother.table.time_s = NULL;

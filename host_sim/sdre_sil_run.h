@@ -49,6 +49,12 @@ typedef struct sdre_sil_result {
                                          arrays are freed: time_s and position_m are NULL, in
                                          the trajectory and in the smoother's table */
     size_t trajectory_samples;      /**< rows of the trajectory file, 0 for the sine */
+    /** Tracking mode with a trajectory file: the speed shaping (--speed-shaping). The limits
+     *  are NaN when it was off. */
+    double shaping_rise_limit_m_s;  /**< the model's rising cruising speed at the command */
+    double shaping_fall_limit_m_s;  /**< the falling one (a magnitude) */
+    double shaping_largest_shift_m; /**< max |shaped - file| (m); 0: nothing reshaped */
+    size_t shaping_shifted_samples; /**< samples the shaping moved */
     sdre_sim_sil_outcome outcome;
     sdre_status controller_init_status; /**< of sdre_controller_init() */
     sdre_sim_metrics metrics;       /**< wall_seconds included */

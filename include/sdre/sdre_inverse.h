@@ -192,6 +192,27 @@ typedef struct sdre_inverse_plan {
 sdre_status sdre_inverse_plan_init(const sdre_model_params *p, const sdre_inverse_config *cfg,
                                    sdre_inverse_plan *plan);
 
+/**
+ * @brief The steady speed the model's valve holds at a constant command of magnitude
+ *        @p command_V, in each direction: the speed v > 0 at which the orifice flow at the spool
+ *        v_e0 + k_e u (u = +command_V rising, -command_V falling) across the pressure the steady
+ *        load needs, P_L = (sigma v + F_c + mu N)/A_p, equals A_p v. With
+ *        c = k (|v_e - v_edge|), A_p v = c sqrt(P_s - P_L) is a quadratic in v, solved in closed
+ *        form: v = 2 c^2 P_r / (b + sqrt(b^2 + 4 A_p^2 c^2 P_r)), b = c^2 sigma / A_p,
+ *        P_r = P_s - (F_c + mu N)/A_p. An acceleration or a specimen force needs more pressure
+ *        and lowers the speed; this is the bound of cruising, the table's peak-speed stretches.
+ * @param p         the model parameters (the controller's).
+ * @param command_V the command's magnitude (V), finite and > 0.
+ * @param rise_m_s  the rising capacity (m/s), written on SDRE_OK.
+ * @param fall_m_s  the falling capacity (m/s, a magnitude), written on SDRE_OK.
+ * @return SDRE_OK; SDRE_INVALID_INPUT for a NULL pointer, parameters that fail
+ *         sdre_model_params_check(), a command not finite or <= 0, a command whose spool stays
+ *         inside the dead band in either direction, or a friction that needs the whole supply
+ *         pressure (no speed in either direction); outputs untouched then.
+ */
+sdre_status sdre_inverse_speed_capacity(const sdre_model_params *p, double command_V,
+                                        double *rise_m_s, double *fall_m_s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -145,6 +145,62 @@ sdre_status sdre_trajectory_smoother_init(sdre_trajectory_smoother *s,
 sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, double time_s,
                                           sdre_flat_reference *out);
 
+/** What sdre_trajectory_limit_speed() did to a table. */
+typedef struct sdre_trajectory_speed_shaping {
+    double largest_shift_m; /**< max |m - Y| = |shaped - table| over the samples (m) */
+    size_t shifted_samples; /**< samples whose position changed */
+    size_t passes;          /**< passes run, 1..SDRE_TRAJECTORY_SHAPING_PASSES */
+} sdre_trajectory_speed_shaping;
+
+/** Most passes of sdre_trajectory_limit_speed(). Smoothing the first pass's correction lets a
+ *  narrow stretch overshoot the limit (by 0.018-0.022 m/s at 0.58 m/s on two test records);
+ *  each further pass limits the shaped table's own smoothed reference again: four passes leave
+ *  0.006-0.013 m/s. */
+#define SDRE_TRAJECTORY_SHAPING_PASSES 4u
+
+/**
+ * @brief Reshape a smoother's table so that the smoothed reference is nowhere faster than the
+ *        actuator can move, spreading each shortfall evenly before and after the stretch that
+ *        asks for it (the table is known in advance, so the shaped motion may lead the table).
+ *
+ * A follower that runs at the speed limit through a stretch where the reference is faster falls
+ * behind by that stretch's deficit D = integral of (|ydot| - v_limit) dt and catches up after it.
+ * On the smoothed reference Y sampled at the table's times, the forward follower f
+ * (f_i = f_{i-1} + clamp(Y_i - f_{i-1}, -fall dt, rise dt), from the first sample) lags by up to
+ * D at a stretch's end; the backward follower b (the same rule run from the last sample to the
+ * first) leads by up to D at its start. Their mean m = (f + b)/2 is speed-limited (each step is
+ * the mean of two limited steps) and has no phase lag; around one stretch f and b err to opposite
+ * sides of Y, so m is within D/2 of Y, the least any speed-limited motion can reach. The shaped
+ * table is the table plus m - Y: the smoother of it gives Y's own smoothing plus that of the
+ * correction. The limiter works on Y rather than on the samples so that a record's noise floor,
+ * fast from sample to sample, does not take up the speed margin. Smoothing the correction lets a
+ * narrow stretch overshoot the limit, so the pass is repeated on the shaped table's own smoothed
+ * reference, up to SDRE_TRAJECTORY_SHAPING_PASSES times or until a pass changes nothing. Where
+ * Y stays inside the limits, m = Y and the sample is copied bit for bit; a table inside the
+ * limits comes out unchanged after one pass.
+ *
+ * Cost: two smoother evaluations per sample and pass (sdre_trajectory_smoother_eval()), at most
+ * 2 x SDRE_TRAJECTORY_SHAPING_PASSES per sample: about 1 s on a desktop core for 21 s of a 1 kHz
+ * table at 8 Hz. An initialisation step (the table's load), never a tick's.
+ *
+ * @param smoother       an initialised smoother (sdre_trajectory_smoother_init()) of the table.
+ * @param rise_limit_m_s largest rising speed (m/s), finite and > 0.
+ * @param fall_limit_m_s largest falling speed (m/s), finite and > 0.
+ * @param shaped_m       the shaped positions (m), smoother->table.count entries, the caller's;
+ *                       must not overlap the table's positions (the backward pass reads them
+ *                       after the forward pass wrote this array).
+ * @param work_m         the caller's workspace of as many entries, overlapping neither array.
+ * @param report         NULL, or what the shaping did.
+ * @return SDRE_OK (@p shaped_m and @p report written, @p work_m clobbered); SDRE_INVALID_INPUT
+ *         for NULL @p smoother, @p shaped_m or @p work_m, a smoother not initialised, a limit
+ *         not finite or <= 0, or two of the three arrays the same (@p shaped_m, @p work_m and
+ *         @p report untouched).
+ */
+sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
+                                        double rise_limit_m_s, double fall_limit_m_s,
+                                        double *shaped_m, double *work_m,
+                                        sdre_trajectory_speed_shaping *report);
+
 #ifdef __cplusplus
 }
 #endif

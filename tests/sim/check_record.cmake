@@ -1,11 +1,12 @@
 # A band-limited displacement record (make_record.py) through sdre-sil's tracking mode:
 #   cmake -DPYTHON=python3 -DGENERATOR=make_record.py -DTOOL=sdre-sil -DCAPACITY=record_capacity
-#         -DWORK=dir -DSEED=11 -DPEAK_SPEED=0.3 -DRATE=1000 -DBANDWIDTH_HZ=8
-#         -DMAX_ERROR_M=1e-3 | -DDEFICIT_MARGIN_M=5e-4   -P this
+#         -DWORK=dir -DSEED=11 -DPEAK_SPEED=0.3 -DRATE=1000 -DBANDWIDTH_HZ=8 -DMAX_ERROR_M=5e-4
+#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75]]   -P this
 # The run must complete, finite, fault-free, inside the 0.19 m stroke, with max |y - y_table| at
-# most MAX_ERROR_M, or at most the record's capacity deficit (record_capacity: what any follower
-# loses where the record asks more speed than the valve gives) plus DEFICIT_MARGIN_M. MAX_ERROR_M asserts a record inside the capacity (deficit 0),
-# DEFICIT_MARGIN_M one beyond it (deficit > 0).
+# most MAX_ERROR_M. Without BEYOND the record must be inside the valve's capacity (deficit 0 by
+# record_capacity) and the speed shaping must leave it untouched; with BEYOND it must be beyond
+# (deficit > 0) and shaped, and with UNSHAPED_RATIO the same run without the shaping
+# (--speed-shaping 0) must be worse by that factor: the shaping earns its place.
 #   cmake ... -DMODE=deterministic -P this: the same seed gives the same file, another seed not.
 file(MAKE_DIRECTORY ${WORK})
 set(record ${WORK}/record.csv)
@@ -54,35 +55,35 @@ string(JSON deficit GET "${capacity}" capacity_deficit_m)
 string(JSON peak_speed GET "${capacity}" peak_speed_m_s)
 string(JSON above GET "${capacity}" time_above_capacity_s)
 
-set(json ${WORK}/metrics.json)
-execute_process(COMMAND ${TOOL} --controller tracking --trajectory ${record}
-                        --trajectory-bandwidth ${BANDWIDTH_HZ} --metrics ${json} --quiet
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "sdre-sil exit ${rc}\n${out}\n${err}")
-endif()
-file(READ ${json} j)
-foreach(key completed max_abs_error_m rms_error_m max_abs_position_run_m max_abs_u_V faults
-            fault_ticks saturated_ticks)
-  string(JSON ${key} ERROR_VARIABLE missing GET "${j}" ${key})
-  if(missing)
-    set(${key} "n/a")
+# one tracking run of the record; the metrics in the caller's variables, prefixed
+function(run_record prefix)
+  set(json ${WORK}/metrics${prefix}.json)
+  execute_process(COMMAND ${TOOL} --controller tracking --trajectory ${record}
+                          --trajectory-bandwidth ${BANDWIDTH_HZ} --metrics ${json} --quiet ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "sdre-sil exit ${rc}\n${out}\n${err}")
   endif()
-endforeach()
-if(DEFINED MAX_ERROR_M)
-  set(bound ${MAX_ERROR_M})
-  set(why "fixed bound")
-else()
-  # math(EXPR) is integer-only
-  execute_process(COMMAND ${PYTHON} -B -c "print(repr(${deficit} + ${DEFICIT_MARGIN_M}))"
-                  OUTPUT_VARIABLE bound OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(why "capacity deficit ${deficit} m + ${DEFICIT_MARGIN_M} m")
-endif()
+  file(READ ${json} j)
+  foreach(key completed max_abs_error_m rms_error_m max_abs_position_run_m max_abs_u_V faults
+              fault_ticks saturated_ticks speed_limit_rise_m_s speed_shaping_shift_m
+              speed_shaping_samples)
+    string(JSON value ERROR_VARIABLE missing GET "${j}" ${key})
+    if(missing)
+      set(value "n/a")
+    endif()
+    set(${prefix}${key} "${value}" PARENT_SCOPE)
+  endforeach()
+endfunction()
+
+run_record("")
 message(STATUS "record seed ${SEED}, ${RATE} Hz, peak speed ${PEAK_SPEED} m/s (smoothed "
                "${peak_speed}), smoother ${BANDWIDTH_HZ} Hz: max |error| ${max_abs_error_m} m "
-               "(bound ${bound} m: ${why}), rms ${rms_error_m} m, capacity deficit ${deficit} m "
-               "over ${above} s, saturated ticks ${saturated_ticks}, max |u| ${max_abs_u_V} V, "
-               "max |y| ${max_abs_position_run_m} m, faults ${faults}")
+               "(bound ${MAX_ERROR_M} m), rms ${rms_error_m} m, capacity deficit ${deficit} m "
+               "over ${above} s; shaped to ${speed_limit_rise_m_s} m/s: ${speed_shaping_samples} "
+               "samples, by at most ${speed_shaping_shift_m} m; saturated ticks "
+               "${saturated_ticks}, max |u| ${max_abs_u_V} V, max |y| ${max_abs_position_run_m} m, "
+               "faults ${faults}")
 if(NOT completed STREQUAL "ON" AND NOT completed STREQUAL "true")
   message(FATAL_ERROR "run did not complete")
 endif()
@@ -92,12 +93,34 @@ endif()
 if(NOT max_abs_position_run_m LESS_EQUAL 0.19)
   message(FATAL_ERROR "left the 0.19 m stroke: ${max_abs_position_run_m} m")
 endif()
-if(DEFINED MAX_ERROR_M AND NOT deficit EQUAL 0)
-  message(FATAL_ERROR "the record is not inside the capacity: deficit ${deficit} m")
+if(BEYOND)
+  if(NOT deficit GREATER 0)
+    message(FATAL_ERROR "the record is not beyond the capacity: deficit ${deficit} m")
+  endif()
+  if(NOT speed_shaping_samples GREATER 0)
+    message(FATAL_ERROR "a record beyond the capacity was not shaped")
+  endif()
+else()
+  if(NOT deficit EQUAL 0)
+    message(FATAL_ERROR "the record is not inside the capacity: deficit ${deficit} m")
+  endif()
+  if(NOT speed_shaping_samples EQUAL 0)
+    message(FATAL_ERROR "a record inside the capacity was shaped (${speed_shaping_samples} "
+                        "samples)")
+  endif()
 endif()
-if(DEFINED DEFICIT_MARGIN_M AND NOT deficit GREATER 0)
-  message(FATAL_ERROR "the record is not beyond the capacity: deficit ${deficit} m")
+if(NOT max_abs_error_m LESS_EQUAL MAX_ERROR_M)
+  message(FATAL_ERROR "max |error| ${max_abs_error_m} m above ${MAX_ERROR_M} m")
 endif()
-if(NOT max_abs_error_m LESS_EQUAL bound)
-  message(FATAL_ERROR "max |error| ${max_abs_error_m} m above ${bound} m (${why})")
+if(DEFINED UNSHAPED_RATIO)
+  run_record(unshaped_ --speed-shaping 0)
+  set(compare "${max_abs_error_m} <= ${UNSHAPED_RATIO} * ${unshaped_max_abs_error_m}")
+  execute_process(COMMAND ${PYTHON} -B -c "print(int(${compare}))"
+                  OUTPUT_VARIABLE better OUTPUT_STRIP_TRAILING_WHITESPACE)
+  message(STATUS "without the shaping: max |error| ${unshaped_max_abs_error_m} m, saturated "
+                 "ticks ${unshaped_saturated_ticks}")
+  if(NOT better EQUAL 1)
+    message(FATAL_ERROR "shaped ${max_abs_error_m} m is not within ${UNSHAPED_RATIO} of the "
+                        "unshaped ${unshaped_max_abs_error_m} m")
+  endif()
 endif()

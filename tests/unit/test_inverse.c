@@ -602,6 +602,78 @@ static void test_plan(void **state)
     }
 }
 
+/* The cruising speed against the flow balance it solves, written out here: A_p v equals the
+ * orifice flow at the spool of the command across the steady load's pressure; without viscous
+ * friction the closed form c sqrt(P_r) / A_p. */
+static void test_speed_capacity(void **state)
+{
+    sdre_model_params p;
+    double rise, fall, rise_9, fall_9, before = -1.0;
+    const double commands[3] = {2.0, 9.0, 10.0};
+    int k;
+    (void)state;
+    sdre_model_params_default(&p);
+    for (k = 0; k < 3; ++k) {
+        const double u = commands[k];
+        const double ve_rise = p.spool_bias_V + p.valve_input_gain * u;
+        const double ve_fall = p.spool_bias_V - p.valve_input_gain * u;
+        const double friction =
+            p.coulomb_friction_N + p.guide_friction_coeff * p.guide_normal_load_N;
+        assert_int_equal(sdre_inverse_speed_capacity(&p, u, &rise, &fall), SDRE_OK);
+        ASSERT_CLOSE(p.piston_area_m2 * rise,
+                     p.flow_gain_pos * (ve_rise - p.deadband_pos_V) *
+                         sqrt(p.supply_pressure_Pa -
+                              (p.viscous_friction_Ns_m * rise + friction) / p.piston_area_m2),
+                     1e-13, 0.0);
+        ASSERT_CLOSE(p.piston_area_m2 * fall,
+                     p.flow_gain_neg * (p.deadband_neg_V - ve_fall) *
+                         sqrt(p.supply_pressure_Pa -
+                              (p.viscous_friction_Ns_m * fall + friction) / p.piston_area_m2),
+                     1e-13, 0.0);
+        assert_true(rise > before);
+        before = rise;
+    }
+    /* the default rig at the DAC's 10 V: 0.586 and 0.584 m/s (the plant's own figure in
+     * docs/tracking.md: about 0.58 m/s at the viscous load) */
+    assert_true(rise > 0.585 && rise < 0.587 && fall > 0.583 && fall < 0.585);
+    {
+        sdre_model_params q = p;
+        double opening, friction;
+        q.viscous_friction_Ns_m = 0.0;
+        assert_int_equal(sdre_inverse_speed_capacity(&q, 9.0, &rise_9, &fall_9), SDRE_OK);
+        opening =
+            q.flow_gain_pos * (q.spool_bias_V + 9.0 * q.valve_input_gain - q.deadband_pos_V);
+        friction =
+            q.coulomb_friction_N + q.guide_friction_coeff * q.guide_normal_load_N;
+        ASSERT_CLOSE(rise_9,
+                     opening * sqrt(q.supply_pressure_Pa - friction / q.piston_area_m2) /
+                         q.piston_area_m2,
+                     1e-14, 0.0);
+    }
+    /* refusals, outputs untouched */
+    rise = fall = 7.0;
+    assert_int_equal(sdre_inverse_speed_capacity(NULL, 9.0, &rise, &fall), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, 9.0, NULL, &fall), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, 9.0, &rise, NULL), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, 0.0, &rise, &fall), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, -1.0, &rise, &fall), SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, (double)NAN, &rise, &fall),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_inverse_speed_capacity(&p, (double)INFINITY, &rise, &fall),
+                     SDRE_INVALID_INPUT);
+    /* 0.8 V puts the rising spool at 0.402 V, inside the dead band's 0.43 V edge */
+    assert_int_equal(sdre_inverse_speed_capacity(&p, 0.8, &rise, &fall), SDRE_INVALID_INPUT);
+    {
+        sdre_model_params q = p;
+        q.coulomb_friction_N = q.supply_pressure_Pa * q.piston_area_m2; /* takes all of P_s */
+        assert_int_equal(sdre_inverse_speed_capacity(&q, 9.0, &rise, &fall), SDRE_INVALID_INPUT);
+        q = p;
+        q.mass_kg = (double)NAN;
+        assert_int_equal(sdre_inverse_speed_capacity(&q, 9.0, &rise, &fall), SDRE_INVALID_INPUT);
+    }
+    assert_true(rise == 7.0 && fall == 7.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -614,6 +686,7 @@ int main(void)
         cmocka_unit_test(test_invalid_and_extreme_inputs),
         cmocka_unit_test(test_config_and_names),
         cmocka_unit_test(test_plan),
+        cmocka_unit_test(test_speed_capacity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

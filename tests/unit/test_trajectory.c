@@ -600,6 +600,193 @@ static void test_smoother_ends_and_steps(void **state)
     }
 }
 
+/* ---- speed shaping (sdre_trajectory_limit_speed) ---- */
+#define SHAPE_N 2001 /* 10 s at 200 Hz */
+static double sh_t[SHAPE_N], sh_y[SHAPE_N], sh_out[SHAPE_N], sh_work[SHAPE_N];
+
+/* A rest, a ramp of @p speed (m/s) from 3 s to 3.5 s, a rest: 200 Hz, smoothed at 8 Hz. */
+static void ramp_table(double speed, sdre_trajectory_table *tb, sdre_trajectory_smoother *s)
+{
+    const double dt = 0.005;
+    size_t i;
+    for (i = 0; i < SHAPE_N; ++i) {
+        const double t = (double)i * dt;
+        sh_t[i] = t;
+        sh_y[i] = speed * fmin(fmax(t - 3.0, 0.0), 0.5);
+    }
+    tb->time_s = sh_t;
+    tb->position_m = sh_y;
+    tb->count = SHAPE_N;
+    tb->sample_period_s = dt;
+    assert_int_equal(sdre_trajectory_smoother_init(s, tb, 8.0), SDRE_OK);
+}
+
+/* Extremes of the smoothed speed of @p s, and of its position minus that of @p ref, every
+ * 0.1 ms over the table. */
+static void smoothed_extremes(const sdre_trajectory_smoother *s,
+                              const sdre_trajectory_smoother *ref, double *min_speed, double *max_speed, double *min_diff,
+                              double *max_diff)
+{
+    double t;
+    *min_speed = *max_speed = *min_diff = *max_diff = 0.0;
+    for (t = 0.0; t <= 10.0; t += 1e-4) {
+        sdre_flat_reference a, b;
+        assert_int_equal(sdre_trajectory_smoother_eval(s, t, &a), SDRE_OK);
+        assert_int_equal(sdre_trajectory_smoother_eval(ref, t, &b), SDRE_OK);
+        *min_speed = fmin(*min_speed, a.y[1]);
+        *max_speed = fmax(*max_speed, a.y[1]);
+        *min_diff = fmin(*min_diff, a.y[0] - b.y[0]);
+        *max_diff = fmax(*max_diff, a.y[0] - b.y[0]);
+    }
+}
+
+/* The deficit of a motion in the direction @p sign (+1 rising, -1 falling) beyond @p limit:
+ * integral of (sign Y' - limit)+ dt, by the midpoint rule at 0.1 ms from the smoother's own
+ * speed (not from the shaping's followers). */
+static double deficit_beyond(const sdre_trajectory_smoother *s, double sign, double limit)
+{
+    double t, d = 0.0;
+    for (t = 0.5e-4; t < 10.0; t += 1e-4) {
+        sdre_flat_reference r;
+        assert_int_equal(sdre_trajectory_smoother_eval(s, t, &r), SDRE_OK);
+        d += fmax(sign * r.y[1] - limit, 0.0) * 1e-4;
+    }
+    return d;
+}
+
+static void test_speed_limit_ramp(void **state)
+{
+    sdre_trajectory_table tb, shaped_tb;
+    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_speed_shaping rep;
+    const double limit = 0.8;
+    double deficit, lo_v, hi_v, lo_d, hi_d;
+    size_t i;
+    (void)state;
+    ramp_table(1.0, &tb, &s);
+    deficit = deficit_beyond(&s, 1.0, limit);
+    /* the rise is 0.5 m in 0.5 s at 1 m/s; at 0.8 m/s it takes 0.625 s: D about 0.1 m less the
+     * smoothing of the corners */
+    assert_true(deficit > 0.09 && deficit < 0.1);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, limit, limit, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    shaped_tb = tb;
+    shaped_tb.position_m = sh_out;
+    assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
+    smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+    /* speed-limited to what the passes leave of the kernel's overshoot at the ramp's sharp
+     * corners (2.6 % measured), and running at the limit; the dip below 0 (2 % measured) is the
+     * fourth-order kernel's own at a corner of the table */
+    assert_true(hi_v <= limit * 1.04 && hi_v >= limit);
+    assert_true(lo_v >= -0.03 * limit);
+    /* the shortfall spread evenly: D/2 ahead before the stretch, D/2 behind after it (the
+     * least any speed-limited motion reaches), to 3 % */
+    ASSERT_CLOSE(hi_d, 0.5 * deficit, 0.03, 0.0);
+    ASSERT_CLOSE(-lo_d, 0.5 * deficit, 0.03, 0.0);
+    /* the samples move a little more than the smoothed reference (the passes' correction of
+     * the overshoot: 3.8 % measured) */
+    ASSERT_CLOSE(rep.largest_shift_m, 0.5 * deficit, 0.06, 0.0);
+    assert_true(rep.passes >= 2u && rep.passes <= SDRE_TRAJECTORY_SHAPING_PASSES);
+    /* far from the stretch (the followers rejoin within D/limit plus the kernel and the
+     * passes' reach) the samples are the table's, bit for bit */
+    for (i = 0; i < SHAPE_N; ++i) {
+        if (sh_t[i] < 1.5 || sh_t[i] > 6.0) {
+            assert_true(sh_out[i] == sh_y[i]);
+        }
+    }
+    assert_true(rep.shifted_samples > 100u && rep.shifted_samples < SHAPE_N);
+}
+
+static void test_speed_limit_directions(void **state)
+{
+    sdre_trajectory_table tb, shaped_tb;
+    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_speed_shaping rep;
+    double lo_v, hi_v, lo_d, hi_d;
+    size_t i;
+    (void)state;
+    /* a falling ramp: the fall limit acts, the rise limit does not */
+    ramp_table(-1.0, &tb, &s);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.8, sh_out, sh_work, &rep), SDRE_OK);
+    shaped_tb = tb;
+    shaped_tb.position_m = sh_out;
+    assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
+    smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+    assert_true(lo_v >= -0.8 * 1.04 && lo_v <= -0.8);
+    assert_true(hi_v <= 0.03 * 0.8);
+    ASSERT_CLOSE(rep.largest_shift_m, 0.5 * deficit_beyond(&s, -1.0, 0.8), 0.06, 0.0);
+    /* the same table with the limits swapped is shaped harder (0.5 m/s falling) */
+    {
+        sdre_trajectory_speed_shaping harder;
+        assert_int_equal(
+            sdre_trajectory_limit_speed(&s, 0.8, 0.5, sh_out, sh_work, &harder), SDRE_OK);
+        assert_true(harder.largest_shift_m > 2.0 * rep.largest_shift_m);
+    }
+    /* a sine inside the limits (0.05 m at 1 Hz: 0.314 m/s) comes out bit for bit in one pass */
+    for (i = 0; i < SHAPE_N; ++i) {
+        sh_y[i] = 0.05 * sin(2.0 * PI * sh_t[i]);
+    }
+    assert_int_equal(sdre_trajectory_smoother_init(&s, &tb, 8.0), SDRE_OK);
+    memset(sh_out, 0xA5, sizeof sh_out);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, sh_out, sh_work, &rep), SDRE_OK);
+    assert_memory_equal(sh_out, sh_y, sizeof sh_y);
+    assert_true(rep.largest_shift_m == 0.0);
+    assert_int_equal(rep.shifted_samples, 0u);
+    assert_int_equal(rep.passes, 1u);
+    /* NULL report */
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
+}
+
+static void test_speed_limit_statuses(void **state)
+{
+    sdre_trajectory_table tb;
+    sdre_trajectory_smoother s, cold;
+    sdre_trajectory_speed_shaping rep, before;
+    const double bad[4] = {0.0, -1.0, (double)NAN, (double)INFINITY};
+    int k;
+    (void)state;
+    ramp_table(1.0, &tb, &s);
+    memset(&cold, 0, sizeof cold);
+    memset(&rep, 0x5A, sizeof rep);
+    before = rep;
+    memset(sh_out, 0xA5, sizeof sh_out);
+    sh_work[0] = 0.0;
+    assert_int_equal(sdre_trajectory_limit_speed(NULL, 1.0, 1.0, sh_out, sh_work, &rep),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, NULL, sh_work, &rep),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, NULL, &rep),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_trajectory_limit_speed(&cold, 1.0, 1.0, sh_out, sh_work, &rep),
+                     SDRE_INVALID_INPUT);
+    for (k = 0; k < 4; ++k) {
+        assert_int_equal(sdre_trajectory_limit_speed(&s, bad[k], 1.0, sh_out, sh_work, &rep),
+                         SDRE_INVALID_INPUT);
+        assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, bad[k], sh_out, sh_work, &rep),
+                         SDRE_INVALID_INPUT);
+    }
+    /* the three arrays must be distinct */
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_y, sh_work, &rep),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, sh_y, &rep),
+                     SDRE_INVALID_INPUT);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, sh_out, &rep),
+                     SDRE_INVALID_INPUT);
+    /* nothing written on a refusal */
+    {
+        size_t i;
+        uint64_t pattern;
+        memset(&pattern, 0xA5, sizeof pattern);
+        for (i = 0; i < SHAPE_N; ++i) {
+            uint64_t bits;
+            memcpy(&bits, &sh_out[i], sizeof bits);
+            assert_true(bits == pattern);
+        }
+    }
+    assert_memory_equal(&rep, &before, sizeof rep);
+    assert_true(sh_work[0] == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -612,6 +799,9 @@ int main(void)
         cmocka_unit_test(test_smoother_white_noise),
         cmocka_unit_test(test_smoother_derivatives_consistent),
         cmocka_unit_test(test_smoother_ends_and_steps),
+        cmocka_unit_test(test_speed_limit_ramp),
+        cmocka_unit_test(test_speed_limit_directions),
+        cmocka_unit_test(test_speed_limit_statuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

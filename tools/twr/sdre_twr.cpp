@@ -614,6 +614,9 @@ int sim_mode(TwrOptions &t, std::vector<char *> &rest)
     int exit_status = 0;
     std::string err;
     print_header(t.quiet);
+    // The correction learns the drive from the file itself; a speed-shaped first run would
+    // start it from another table than the later runs, whose drive is never reshaped.
+    options.speed_shaping_command_V = 0.0;
     for (long k = 1; k <= t.iterations; ++k) {
         Recorder rec;
         rec.metrics_start_s = metrics_start_s - 1e-9 * dt;
