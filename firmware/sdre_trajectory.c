@@ -259,7 +259,7 @@ static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, doubl
 {
     const size_t n = s->table.count;
     double backward = 0.0;
-    size_t i, changed = 0u;
+    size_t i, k, changed = 0u;
     /* forward follower of Y into out */
     out[0] = smoothed_at(s, 0u);
     for (i = 1u; i < n; ++i) {
@@ -267,13 +267,14 @@ static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, doubl
     }
     /* backward follower (in reverse time a rise is a fall), averaged in, the correction added
      * to the table */
-    for (i = n; i-- > 0u;) {
-        const double y = smoothed_at(s, i);
+    for (k = 0u; k < n; ++k) {
+        const size_t i_back = n - 1u - k;
+        const double y = smoothed_at(s, i_back);
         double correction;
-        backward = i + 1u < n ? step_toward(backward, y, rise, fall) : y;
+        backward = k > 0u ? step_toward(backward, y, rise, fall) : y;
         /* equal followers (Y inside the limits) leave the sample exactly as it is */
-        correction = out[i] == backward ? 0.0 : 0.5 * (out[i] + backward) - y;
-        out[i] = s->table.position_m[i] + correction;
+        correction = out[i_back] == backward ? 0.0 : 0.5 * (out[i_back] + backward) - y;
+        out[i_back] = s->table.position_m[i_back] + correction;
         if (correction != 0.0) {
             ++changed;
         }
@@ -286,9 +287,8 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
                                         double *shaped_m, double *work_m,
                                         sdre_trajectory_speed_shaping *report)
 {
-    sdre_trajectory_smoother current;
     double rise, fall, largest = 0.0;
-    size_t i, n, pass, shifted = 0u, passes = 1u;
+    size_t i, n, shifted = 0u, passes = 1u;
 
     if (smoother == NULL || shaped_m == NULL || work_m == NULL || !smoother->ready ||
         !(isfinite(rise_limit_m_s) && rise_limit_m_s > 0.0) ||
@@ -304,7 +304,8 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
     if (shaping_pass(smoother, rise, fall, shaped_m) != 0u) {
         /* the smoothing of the correction lets narrow stretches overshoot the limit: limit the
          * shaped table's own smoothed reference again, until a pass changes nothing */
-        current = *smoother;
+        sdre_trajectory_smoother current = *smoother;
+        size_t pass;
         current.table.position_m = shaped_m;
         for (pass = 1u; pass < SDRE_TRAJECTORY_SHAPING_PASSES; ++pass) {
             ++passes;
