@@ -751,27 +751,26 @@ static void test_speed_limit_statuses(void **state)
     before = rep;
     memset(sh_out, 0xA5, sizeof sh_out);
     sh_work[0] = 0.0;
-    assert_int_equal(sdre_trajectory_limit_speed(NULL, 1.0, 1.0, sh_out, sh_work, &rep),
-                     SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, NULL, sh_work, &rep),
-                     SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, NULL, &rep),
-                     SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_trajectory_limit_speed(&cold, 1.0, 1.0, sh_out, sh_work, &rep),
-                     SDRE_INVALID_INPUT);
+    {
+        /* NULL arguments, a cold smoother, and the three arrays not distinct */
+        const struct {
+            const sdre_trajectory_smoother *smoother;
+            double *shaped, *work;
+        } cases[7] = {{NULL, sh_out, sh_work}, {&s, NULL, sh_work}, {&s, sh_out, NULL},
+                      {&cold, sh_out, sh_work}, {&s, sh_y, sh_work}, {&s, sh_out, sh_y},
+                      {&s, sh_out, sh_out}};
+        for (k = 0; k < 7; ++k) {
+            assert_int_equal(sdre_trajectory_limit_speed(cases[k].smoother, 1.0, 1.0,
+                                                         cases[k].shaped, cases[k].work, &rep),
+                             SDRE_INVALID_INPUT);
+        }
+    }
     for (k = 0; k < 4; ++k) {
         assert_int_equal(sdre_trajectory_limit_speed(&s, bad[k], 1.0, sh_out, sh_work, &rep),
                          SDRE_INVALID_INPUT);
         assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, bad[k], sh_out, sh_work, &rep),
                          SDRE_INVALID_INPUT);
     }
-    /* the three arrays must be distinct */
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_y, sh_work, &rep),
-                     SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, sh_y, &rep),
-                     SDRE_INVALID_INPUT);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, sh_out, sh_out, &rep),
-                     SDRE_INVALID_INPUT);
     /* nothing written on a refusal */
     {
         size_t i;
