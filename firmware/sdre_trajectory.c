@@ -288,7 +288,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
                                         sdre_trajectory_speed_shaping *report)
 {
     double rise, fall, largest = 0.0;
-    size_t i, n, shifted = 0u, passes = 1u;
+    size_t i, n, shifted = 0u;
 
     if (smoother == NULL || shaped_m == NULL || work_m == NULL || !smoother->ready ||
         !(isfinite(rise_limit_m_s) && rise_limit_m_s > 0.0) ||
@@ -303,15 +303,13 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
 
     if (shaping_pass(smoother, rise, fall, shaped_m) != 0u) {
         /* the smoothing of the correction lets narrow stretches overshoot the limit: limit the
-         * shaped table's own smoothed reference again, until a pass changes nothing */
+         * shaped table's own smoothed reference again (a pass that finds nothing to change
+         * copies the table exactly, so the fixed count needs no early exit) */
         sdre_trajectory_smoother current = *smoother;
         size_t pass;
         current.table.position_m = shaped_m;
         for (pass = 1u; pass < SDRE_TRAJECTORY_SHAPING_PASSES; ++pass) {
-            ++passes;
-            if (shaping_pass(&current, rise, fall, work_m) == 0u) {
-                break;
-            }
+            (void)shaping_pass(&current, rise, fall, work_m);
             (void)memcpy(shaped_m, work_m, n * sizeof(double));
         }
     }
@@ -327,7 +325,6 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
     if (report != NULL) {
         report->largest_shift_m = largest;
         report->shifted_samples = shifted;
-        report->passes = passes;
     }
     return SDRE_OK;
 }

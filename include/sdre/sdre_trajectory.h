@@ -147,14 +147,13 @@ sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, dou
 
 /** What sdre_trajectory_limit_speed() did to a table. */
 typedef struct sdre_trajectory_speed_shaping {
-    double largest_shift_m; /**< max |m - Y| = |shaped - table| over the samples (m) */
+    double largest_shift_m; /**< max |shaped - table| over the samples (m) */
     size_t shifted_samples; /**< samples whose position changed */
-    size_t passes;          /**< passes run, 1..SDRE_TRAJECTORY_SHAPING_PASSES */
 } sdre_trajectory_speed_shaping;
 
-/** Most passes of sdre_trajectory_limit_speed(). Smoothing the first pass's correction lets a
- *  narrow stretch overshoot the limit (by 0.018-0.022 m/s at 0.58 m/s on two test records);
- *  each further pass limits the shaped table's own smoothed reference again: four passes leave
+/** Passes of sdre_trajectory_limit_speed() over a table it changes. Smoothing the first pass's
+ *  correction lets a narrow stretch overshoot the limit (by 0.018-0.022 m/s at 0.58 m/s on two
+ *  test records); each further pass limits the shaped table's own smoothed reference again: four passes leave
  *  0.006-0.013 m/s. */
 #define SDRE_TRAJECTORY_SHAPING_PASSES 4u
 
@@ -175,9 +174,9 @@ typedef struct sdre_trajectory_speed_shaping {
  * correction. The limiter works on Y rather than on the samples so that a record's noise floor,
  * fast from sample to sample, does not take up the speed margin. Smoothing the correction lets a
  * narrow stretch overshoot the limit, so the pass is repeated on the shaped table's own smoothed
- * reference, up to SDRE_TRAJECTORY_SHAPING_PASSES times or until a pass changes nothing. Where
- * Y stays inside the limits, m = Y and the sample is copied bit for bit; a table inside the
- * limits comes out unchanged after one pass.
+ * reference, SDRE_TRAJECTORY_SHAPING_PASSES times in all. Where Y stays inside the limits,
+ * m = Y and the sample is copied bit for bit; a table inside the limits takes one pass and comes
+ * out unchanged.
  *
  * Cost: two smoother evaluations per sample and pass (sdre_trajectory_smoother_eval()), at most
  * 2 x SDRE_TRAJECTORY_SHAPING_PASSES per sample: about 1 s on a desktop core for 21 s of a 1 kHz

@@ -667,6 +667,10 @@ static void test_speed_capacity(void **state)
         sdre_model_params q = p;
         q.coulomb_friction_N = q.supply_pressure_Pa * q.piston_area_m2; /* takes all of P_s */
         assert_int_equal(sdre_inverse_speed_capacity(&q, 9.0, &rise, &fall), SDRE_INVALID_INPUT);
+        /* a wider lower edge (-0.6 V): at 1 V the falling spool (-0.48 V) stays inside */
+        q = p;
+        q.deadband_neg_V = -0.6;
+        assert_int_equal(sdre_inverse_speed_capacity(&q, 1.0, &rise, &fall), SDRE_INVALID_INPUT);
         q = p;
         q.mass_kg = (double)NAN;
         assert_int_equal(sdre_inverse_speed_capacity(&q, 9.0, &rise, &fall), SDRE_INVALID_INPUT);

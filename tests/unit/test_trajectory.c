@@ -686,7 +686,6 @@ static void test_speed_limit_ramp(void **state)
     /* the samples move a little more than the smoothed reference (the passes' correction of
      * the overshoot: 3.8 % measured) */
     ASSERT_CLOSE(rep.largest_shift_m, 0.5 * deficit, 0.06, 0.0);
-    assert_true(rep.passes >= 2u && rep.passes <= SDRE_TRAJECTORY_SHAPING_PASSES);
     /* far from the stretch (the followers rejoin within D/limit plus the kernel and the
      * passes' reach) the samples are the table's, bit for bit */
     for (i = 0; i < SHAPE_N; ++i) {
@@ -732,7 +731,6 @@ static void test_speed_limit_directions(void **state)
     assert_memory_equal(sh_out, sh_y, sizeof sh_y);
     assert_true(rep.largest_shift_m == 0.0);
     assert_int_equal(rep.shifted_samples, 0u);
-    assert_int_equal(rep.passes, 1u);
     /* NULL report */
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
 }
