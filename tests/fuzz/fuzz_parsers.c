@@ -8,7 +8,8 @@
  *   3  NAME=VALUE model parameters (tools/common/sdre_cli.c), sdre_csv_parse_double
  *   4  sdre-sil's command line (host_sim/sdre_sil_options.c): NUL-separated arguments
  *   5  sdre-sil --trajectory FILE: the trajectory reader (load_trajectory() of
- *      host_sim/sdre_sil_run.c), reached through sdre_sil_run() with a two-tick run
+ *      host_sim/sdre_sil_run.c), reached through sdre_sil_run() with a two-tick run; in the
+ *      tracking mode also the smoother and the speed shaping of the accepted table
  *   6  sdre-sil --protocol: a protocol file's text (host_sim/sdre_sim_protocol_io.c), or with
  *      the knob's high bit the qualification form; an accepted protocol evaluated finite and
  *      inside its extent
@@ -391,6 +392,13 @@ static void fuzz_trajectory(const uint8_t *data, size_t size, uint8_t flags)
     if (st == SDRE_SIL_RUN_COMPLETED || st == SDRE_SIL_RUN_NONFINITE) {
         /* the file was read: at least two samples (the reader's own rule) */
         FUZZ_CHECK(result.trajectory_samples >= 2u);
+        /* tracking mode: the speed shaping ran on the accepted table; its report is finite */
+        if (flags & 1u) {
+            FUZZ_CHECK(result.shaping_rise_limit_m_s > 0.0 && result.shaping_fall_limit_m_s > 0.0);
+            FUZZ_CHECK(isfinite(result.shaping_largest_shift_m) &&
+                       result.shaping_largest_shift_m >= 0.0);
+            FUZZ_CHECK(result.shaping_shifted_samples <= result.trajectory_samples);
+        }
     }
     FUZZ_CHECK(result.config.reference.trajectory.time_s == NULL);
     FUZZ_CHECK(result.config.reference.trajectory.position_m == NULL);
