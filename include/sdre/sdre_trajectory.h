@@ -153,8 +153,8 @@ typedef struct sdre_trajectory_speed_shaping {
 
 /** Passes of sdre_trajectory_limit_speed() over a table it changes. Smoothing the first pass's
  *  correction lets a narrow stretch overshoot the limit (by 0.018-0.022 m/s at 0.58 m/s on two
- *  test records); each further pass limits the shaped table's own smoothed reference again: four passes leave
- *  0.006-0.013 m/s. */
+ *  test records); each further pass limits the shaped table's own smoothed reference again:
+ *  four passes leave 0.006-0.013 m/s. */
 #define SDRE_TRAJECTORY_SHAPING_PASSES 4u
 
 /**
