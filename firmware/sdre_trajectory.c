@@ -1,6 +1,7 @@
 /* Reference trajectories with derivatives of order 0..5: a sine, and a table smoothed with
  * preview by a compact fourth-order kernel (sdre_trajectory.h for the construction). */
 #include "sdre_trajectory.h"
+#include "sdre_checks_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -291,8 +292,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
     size_t i, n, shifted = 0u;
 
     if (smoother == NULL || shaped_m == NULL || work_m == NULL || !smoother->ready ||
-        !(isfinite(rise_limit_m_s) && rise_limit_m_s > 0.0) ||
-        !(isfinite(fall_limit_m_s) && fall_limit_m_s > 0.0) ||
+        !sdre_finite_positive(rise_limit_m_s) || !sdre_finite_positive(fall_limit_m_s) ||
         shaped_m == smoother->table.position_m || work_m == smoother->table.position_m ||
         work_m == shaped_m) {
         return SDRE_INVALID_INPUT;
