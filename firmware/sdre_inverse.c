@@ -158,72 +158,114 @@ static bool soft_limit(double x, double knee, double limit, double f[4])
     return true;
 }
 
-/* One half of the blend on t in [0, 1]: slope a at t = 0 falling to b at t = 1 along a
- * smoothstep, dV/dt = b + (a - b)(1 - H(t)), H = 10 t^3 - 15 t^4 + 6 t^5, so V(0) = 0,
- * V(1) = (a + b)/2, and the second and third derivatives vanish at both ends. v[0..2]: V and
- * its first two derivatives in t (ve is needed to order 2). */
-static void blend_half(double t, double a, double b, double v[3])
+/* The blend's shape on t in [0, 1]: phi(t) = t - int_0^t H, H = 10 t^3 - 15 t^4 + 6 t^5 (a
+ * smoothstep), so phi' = 1 - H falls from 1 to 0 and phi(1) = 1/2, its second and third
+ * derivatives zero at both ends. f[0..2]: phi and its first two derivatives; f[3] = 0 (ve is
+ * carried to order 2 only). */
+static void blend_shape(double t, double f[4])
 {
     const double t2 = t * t;
     const double t3 = t2 * t;
-    const double drop = a - b;
-    const double h_int = t3 * t * (2.5 - 3.0 * t + t2); /* integral of H from 0 to t */
-    const double h0 = t3 * (10.0 - 15.0 * t + 6.0 * t2);
-    const double h1 = 30.0 * t2 * (1.0 - 2.0 * t + t2);
-    v[0] = b * t + drop * (t - h_int);
-    v[1] = b + drop * (1.0 - h0);
-    v[2] = -drop * h1;
+    f[0] = t - t3 * t * (2.5 - 3.0 * t + t2);
+    f[1] = 1.0 - t3 * (10.0 - 15.0 * t + 6.0 * t2);
+    f[2] = -30.0 * t2 * (1.0 - 2.0 * t + t2);
+    f[3] = 0.0;
 }
 
-/* The spool position for opening o = Q_L / sqrt(P_s - |P_L|) (m^3/(s Pa^0.5)): eq. (11)
- * inverted outside the blend [-o_n, o_p], two halves inside that meet at ve = 0 (zero flow, the
- * centred spool) with a common slope s0 and zero curvature. Each half's slope falls from s0 to
- * the branch's 1/k, so ve is monotone in o, steepest at zero flow, and joins the branch with
- * its value and three derivatives (C^3). On the positive side the half's end o_p must reach
- * the branch value: (s0 + 1/k_qp) o_p / 2 = v_ep + o_p / k_qp, i.e. o_p = 2 v_ep / (s0 - 1/k_qp)
- * (likewise o_n with |v_en| and k_qn); s0 is the root of o_p + o_n = 2 o_w, a quadratic.
- * f[0..2]: ve and its derivatives in o; f[3] = 0 (ve is carried to order 2 only). */
-static bool deadband_blend(const sdre_model_params *p, double o_w, double o, double f[4])
+/* The spool position for the opening jet o (o = Q_L / sqrt(P_s - |P_L|), m^3/(s Pa^0.5)):
+ * eq. (11) inverted outside the blend [-o_n, o_p], two halves inside that meet at ve = 0 (zero
+ * flow, the centred spool) with a common slope s0 and zero curvature. On the positive side
+ * ve = g_p o + 2 v_ep phi(o/o_p), g_p = 1/k_qp: its slope in o falls from s0 to g_p, so ve is
+ * monotone in o, steepest at zero flow, and joins the branch with its value and three
+ * derivatives (C^3). Likewise the negative side with |v_en|, g_n and o_n. The half's end must
+ * reach the branch value, (s0 + g_p) o_p / 2 = v_ep + g_p o_p, so o_p = 2 v_ep / (s0 - g_p);
+ * s0 is the root of o_p + o_n = 2 o_w, a quadratic.
+ *
+ * The half-width o_w moves with the flow's rate (width[1], width[2]: its first two time
+ * derivatives), so inside the blend t = o / o_p(o_w) is differentiated as a quotient. Without
+ * that, where the flow comes to rest without reversing (the width shrinking with the rate),
+ * ve's rate missed ve's own rate by more than that rate, and the feed-forward sent the spool
+ * across the band. Differentiating o_p + o_n = 2 o_w through s0, with a = o_p/(s0 - g_p) and
+ * b = o_n/(s0 - g_n): do_p/do_w = 2 a/(a + b), do_n/do_w = 2 b/(a + b). Their curvature in o_w,
+ * 8 a b/(a + b)^3 (1/(s0 - g_p) - 1/(s0 - g_n)), times o_w'^2 is left out: in ve'' it is below
+ * 1e-4 of the peak (unit.test_inverse), under the term the caller leaves out.
+ * ve: orders 0..2, ve->d[3] = 0. Returns whether o lies inside the blend. */
+static bool deadband_blend_inside(const sdre_model_params *p, const double width[3], jet o,
+                                  jet *ve)
 {
     const double e_p = p->deadband_pos_V;
     const double e_n = -p->deadband_neg_V;
     const double g_p = 1.0 / p->flow_gain_pos;
     const double g_n = 1.0 / p->flow_gain_neg;
+    const double o_w = width[0];
     /* e_p/(s - g_p) + e_n/(s - g_n) = o_w: its larger root, s0 > max(g_p, g_n) */
     const double qb = o_w * (g_p + g_n) + e_p + e_n;
     const double qc = o_w * g_p * g_n + e_p * g_n + e_n * g_p;
     const double s0 = (qb + sdre_sqrt(fmax(qb * qb - 4.0 * o_w * qc, 0.0))) / (2.0 * o_w);
-    const double o_p = 2.0 * e_p / (s0 - g_p);
-    const double o_n = 2.0 * e_n / (s0 - g_n);
-    double v[3];
-    f[3] = 0.0;
-    if (o >= o_p) {
-        f[0] = p->deadband_pos_V + o * g_p;
-        f[1] = g_p;
-        f[2] = 0.0;
+    /* 1/(s0 - g_p) and 1/(s0 - g_n) from one division */
+    const double inv_both = 1.0 / ((s0 - g_p) * (s0 - g_n));
+    const double inv_dp = (s0 - g_n) * inv_both;
+    const double inv_dn = (s0 - g_p) * inv_both;
+    const double o_p = 2.0 * e_p * inv_dp;
+    const double o_n = 2.0 * e_n * inv_dn;
+    const bool positive = o.d[0] >= 0.0;
+    const double g = positive ? g_p : g_n;
+    double f[4], inv_len, r;
+    jet len, t;
+    int k;
+    ve->d[3] = 0.0;
+    if (o.d[0] >= o_p || o.d[0] <= -o_n) {
+        ve->d[0] = (positive ? p->deadband_pos_V : p->deadband_neg_V) + o.d[0] * g;
+        ve->d[1] = o.d[1] * g;
+        ve->d[2] = o.d[2] * g;
         return false;
     }
-    if (o <= -o_n) {
-        f[0] = p->deadband_neg_V + o * g_n;
-        f[1] = g_n;
-        f[2] = 0.0;
-        return false;
+    {
+        /* this side's half-width and its time derivatives through o_w's; 1/(a + b) and 1/len
+         * from one division */
+        const double a = o_p * inv_dp;
+        const double b = o_n * inv_dn;
+        const double this_len = positive ? o_p : o_n;
+        const double inv_prod = 1.0 / ((a + b) * this_len);
+        const double h = this_len * inv_prod;
+        const double slope = 2.0 * (positive ? a : b) * h;
+        inv_len = (a + b) * inv_prod;
+        len.d[0] = this_len;
+        len.d[1] = slope * width[1];
+        len.d[2] = slope * width[2];
     }
-    if (o >= 0.0) {
-        const double inv_op = 1.0 / o_p;
-        blend_half(o * inv_op, s0 * o_p, g_p * o_p, v);
-        f[0] = v[0];
-        f[1] = v[1] * inv_op;
-        f[2] = v[2] * inv_op * inv_op;
-    } else {
-        /* mirror image: ve(o) = -V(-o/o_n) */
-        const double inv_on = 1.0 / o_n;
-        blend_half(-o * inv_on, s0 * o_n, g_n * o_n, v);
-        f[0] = -v[0];
-        f[1] = v[1] * inv_on;
-        f[2] = -v[2] * inv_on * inv_on;
+    /* t = o / len, mirrored on the negative side (ve(o) = g_n o - 2 |v_en| phi(-o/o_n)):
+     * t len = +-o, differentiated twice */
+    r = positive ? inv_len : -inv_len;
+    t.d[0] = o.d[0] * r;
+    t.d[1] = o.d[1] * r - t.d[0] * len.d[1] * inv_len;
+    t.d[2] = o.d[2] * r - (2.0 * t.d[1] * len.d[1] + t.d[0] * len.d[2]) * inv_len;
+    t.d[3] = 0.0;
+    blend_shape(t.d[0], f);
+    t = jet_compose(f, t);
+    {
+        const double two_e = positive ? 2.0 * e_p : -2.0 * e_n;
+        for (k = 0; k < 3; ++k) {
+            ve->d[k] = g * o.d[k] + two_e * t.d[k];
+        }
     }
     return true;
+}
+
+/* deadband_blend_inside() where o may lie inside the blend; the branch directly where it cannot. */
+static bool deadband_blend(const sdre_model_params *p, const double width[3], jet o, jet *ve)
+{
+    if (fabs(o.d[0]) >= 2.0 * width[0]) {
+        /* beyond both halves (o_p + o_n = 2 o_w): the branch, without the blend's root */
+        const bool up = o.d[0] > 0.0;
+        const double g_side = 1.0 / (up ? p->flow_gain_pos : p->flow_gain_neg);
+        ve->d[0] = (up ? p->deadband_pos_V : p->deadband_neg_V) + o.d[0] * g_side;
+        ve->d[1] = o.d[1] * g_side;
+        ve->d[2] = o.d[2] * g_side;
+        ve->d[3] = 0.0;
+        return false;
+    }
+    return deadband_blend_inside(p, width, o, ve);
 }
 
 /* Sign of the first nonzero order of a jet: the side |P_L| is on (or about to be on). */
@@ -420,8 +462,7 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
     open = jet_mul(q, inv_root);
 
     /* (11) inverted, with the dead-band blend at zero load, its width tied to the opening's
-     * rate (the width's own rate of change is left out of the derivatives: it matters only
-     * inside the blend, where the crossing is a transition, not a model to follow). */
+     * rate (sdre_inverse.h, docs/tracking.md section 1). */
     {
         /* The widest blend grows with the rigid-body flow rate A_p |y''| so that the crossing
          * lasts at least deadband_valve_time_constants valve time constants 1/(zeta w): a
@@ -431,12 +472,31 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
         const double rigid = 0.5 * valve_time_s * p->piston_area_m2 * fabs(y[2]) * inv_root_ps;
         double widest = cfg->deadband_blend_flow_m3_s * inv_root_ps;
         const double narrowest = SDRE_INVERSE_NARROWEST_BLEND * widest;
-        double width = fabs(open.d[1]) * cfg->deadband_crossing_time_s;
+        /* width = n + r^2/(n + |r|) with r = T o' (T the crossing time, n the narrowest
+         * width): a smooth floor, T|o'| + n^2/(n + |r|) above it, so the width and its two
+         * rates stay continuous where the flow's rate passes zero (no square root: the tick's
+         * budget). Its second rate leaves out the term dw/dr T o^(3), since o^(3) needs y^(6);
+         * dw/dr is 0 at r = 0, so the term is small where the rates matter, a flow coming to
+         * rest. At the widest width, a plain bound, the width is taken as constant. */
+        const double rate = cfg->deadband_crossing_time_s * open.d[1];
+        const double inv_floor = 1.0 / (narrowest + fabs(rate));
+        double width[3];
         widest = rigid > widest ? rigid : widest;
-        width = width < narrowest ? narrowest : (width > widest ? widest : width);
-        blend = deadband_blend(p, width, open.d[0], f);
+        width[0] = narrowest + rate * rate * inv_floor;
+        width[1] = 0.0;
+        width[2] = 0.0;
+        if (width[0] >= widest) {
+            width[0] = widest;
+        } else if (fabs(open.d[0]) < 2.0 * width[0]) {
+            /* the rates act only inside the blend: o_p + o_n = 2 width, each side below it */
+            const double rate_rate = cfg->deadband_crossing_time_s * open.d[2];
+            const double ratio = narrowest * inv_floor;
+            const double slope = (1.0 - ratio * ratio) * (rate < 0.0 ? -1.0 : 1.0);
+            width[1] = slope * rate_rate;
+            width[2] = 2.0 * ratio * ratio * inv_floor * rate_rate * rate_rate;
+        }
+        blend = deadband_blend(p, width, open, &ve_raw);
     }
-    ve_raw = jet_compose(f, open);
 
     /* The spool's range about its bias: v_e0 +/- k_e u_max. */
     ve0 = p->spool_bias_V;

@@ -327,6 +327,75 @@ static void test_deadband_crossing_dynamic(void **state)
     assert_true(kink_step > 0.0 && kink_step <= 0.05);
 }
 
+/* A flow that comes to rest inside the blend, reversing a little or not at all. The width
+ * shrinks with the flow's rate, and x_d[vedot] and the spool's acceleration must still be the
+ * time derivatives of x_d[ve] and x_d[vedot], here against Richardson-extrapolated stencils of
+ * the outputs (away from P_L's sign change, the kink of the orifice law). With the width held
+ * constant in the derivatives the rate missed by up to 79 V/s where ve moved at 56 V/s at most,
+ * and the valve equation (12) by 1.1-1.3 V of spool: the feed-forward threw the spool across
+ * the band. The rate is exact. The acceleration leaves out the width's dw/dr T o^(3) term
+ * (sdre_inverse.c). With friction, whose curvature a few mm/s before rest makes o^(3), it
+ * misses by 1.8 % (at rest) and 0.7 % (reversing) of its largest value, checked at 5 %, and the
+ * valve equation holds to 0.015 V, checked at 0.03 V. Without friction o^(3) is small: 2.5e-4
+ * and 0.36 mV, checked at 1e-3 and 1 mV. */
+static void test_deadband_rates_near_rest(void **state)
+{
+    sdre_model_params p;
+    sdre_inverse_config c;
+    /* ydot = a tau + j tau^2 / 2: at rest (a = 0) or at -a^2/(2 j) = -0.25 mm/s (a = 0.1); the
+     * third case at rest without friction */
+    const double accels[3] = {0.0, 0.1, 0.0};
+    const double w_n = 152.3;
+    int k;
+    (void)state;
+    sdre_model_params_default(&p);
+    sdre_inverse_config_default(&c);
+    for (k = 0; k < 3; ++k) {
+        const test_ref dip = {0.0, 0.0, 0.0, accels[k], 20.0, 0.1, 1};
+        if (k == 2) {
+            p.coulomb_friction_N = 0.0;
+            p.guide_friction_coeff = 0.0;
+            p.viscous_friction_Ns_m = 0.0;
+        }
+        const double d = 1e-5;
+        double t, rate_err = 0.0, rate_max = 0.0, acc_err = 0.0, acc_max = 0.0, valve_err = 0.0;
+        int checked = 0;
+        for (t = 0.07; t < 0.13; t += 1e-4) {
+            sdre_inverse_status st, st_lo, st_hi;
+            const sdre_inverse_output o = inverse_at(&p, &c, &dip, t, &st);
+            const sdre_inverse_output lo = inverse_at(&p, &c, &dip, t - 2.0 * d, &st_lo);
+            const sdre_inverse_output hi = inverse_at(&p, &c, &dip, t + 2.0 * d, &st_hi);
+            double ve_rate, ve_acc, valve_res;
+            assert_int_equal(st, SDRE_INVERSE_OK);
+            if (!(o.in_deadband_blend && lo.in_deadband_blend && hi.in_deadband_blend) ||
+                o.state[SDRE_X_PL] * lo.state[SDRE_X_PL] <= 0.0 ||
+                o.state[SDRE_X_PL] * hi.state[SDRE_X_PL] <= 0.0) {
+                continue;
+            }
+            ++checked;
+            ve_rate = output_rate(&p, &c, &dip, t, SDRE_X_VE, d);
+            ve_acc = output_rate(&p, &c, &dip, t, SDRE_X_VEDOT, d);
+            rate_err = fmax(rate_err, fabs(o.state[SDRE_X_VEDOT] - ve_rate));
+            rate_max = fmax(rate_max, fabs(ve_rate));
+            acc_err = fmax(acc_err, fabs(o.spool_acceleration_V_s2 - ve_acc));
+            acc_max = fmax(acc_max, fabs(ve_acc));
+            valve_res = ve_acc / (w_n * w_n) + 2.0 * p.valve_damping / w_n * ve_rate +
+                        o.state[SDRE_X_VE] - p.valve_input_gain * o.command_V - p.spool_bias_V;
+            valve_err = fmax(valve_err, fabs(valve_res));
+        }
+        assert_true(checked > 400); /* about 50 ms of the 60 ms lie inside the blend */
+        assert_true(rate_err <= 1e-7 * rate_max);
+        /* in the spool's volts; with the width held constant it was 1.1-1.3 V */
+        if (k < 2) {
+            assert_true(acc_err <= 0.05 * acc_max);
+            assert_true(valve_err <= 0.03);
+        } else {
+            assert_true(acc_err <= 1e-3 * acc_max);
+            assert_true(valve_err <= 1e-3);
+        }
+    }
+}
+
 static void test_limiters(void **state)
 {
     sdre_model_params p;
@@ -685,6 +754,7 @@ int main(void)
         cmocka_unit_test(test_inverse_at_rest),
         cmocka_unit_test(test_deadband_crossing_static),
         cmocka_unit_test(test_deadband_crossing_dynamic),
+        cmocka_unit_test(test_deadband_rates_near_rest),
         cmocka_unit_test(test_limiters),
         cmocka_unit_test(test_pressure_limiter_consistent),
         cmocka_unit_test(test_invalid_and_extreme_inputs),
