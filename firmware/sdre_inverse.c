@@ -212,7 +212,6 @@ static bool deadband_blend_inside(const sdre_model_params *p, const double width
     const double g = positive ? g_p : g_n;
     double f[4], inv_len, r;
     jet len, t;
-    int k;
     ve->d[3] = 0.0;
     if (o.d[0] >= o_p || o.d[0] <= -o_n) {
         ve->d[0] = (positive ? p->deadband_pos_V : p->deadband_neg_V) + o.d[0] * g;
@@ -245,6 +244,7 @@ static bool deadband_blend_inside(const sdre_model_params *p, const double width
     t = jet_compose(f, t);
     {
         const double two_e = positive ? 2.0 * e_p : -2.0 * e_n;
+        int k;
         for (k = 0; k < 3; ++k) {
             ve->d[k] = g * o.d[k] + two_e * t.d[k];
         }
@@ -494,6 +494,8 @@ static sdre_inverse_status inverse(const sdre_model_params *p, const sdre_invers
             const double slope = (1.0 - ratio * ratio) * (rate < 0.0 ? -1.0 : 1.0);
             width[1] = slope * rate_rate;
             width[2] = 2.0 * ratio * ratio * inv_floor * rate_rate * rate_rate;
+        } else {
+            /* beyond twice the width: the branch, which does not use the width's rates */
         }
         blend = deadband_blend(p, width, open, &ve_raw);
     }
