@@ -15,6 +15,7 @@ void sdre_adaptation_config_default(sdre_adaptation_config *cfg)
     cfg->min_weight = 0.1;
     cfg->bound_ratio = 2.0;
     cfg->min_command_V = 0.2;
+    cfg->blend_in_s = 0.05;
 }
 
 
@@ -23,8 +24,8 @@ sdre_status sdre_adaptation_config_check(const sdre_adaptation_config *cfg)
     if (cfg == NULL || !sdre_finite_positive(cfg->time_constant_s) || !isfinite(cfg->start_after_s) ||
         cfg->start_after_s < 0.0 || !sdre_finite_positive(cfg->min_opening_V) ||
         !sdre_finite_positive(cfg->min_weight) || !isfinite(cfg->bound_ratio) ||
-        !sdre_finite_positive(cfg->min_command_V) ||
-        !(cfg->bound_ratio > 1.0)) {
+        !sdre_finite_positive(cfg->min_command_V) || !(cfg->bound_ratio > 1.0) ||
+        !isfinite(cfg->blend_in_s) || cfg->blend_in_s < 0.0) {
         return SDRE_INVALID_INPUT;
     }
     return SDRE_OK;
@@ -45,6 +46,8 @@ void sdre_adaptation_init(sdre_adaptation *a, const sdre_adaptation_config *cfg,
     a->flow_gain[1] = a->model_gain[1];
     a->edge_V[0] = model->deadband_pos_V;
     a->edge_V[1] = model->deadband_neg_V;
+    /* the shares start at 0 (memset); 0 s blends in at once */
+    a->share_step = cfg->blend_in_s > tick_s ? tick_s / cfg->blend_in_s : 1.0;
 }
 
 /* v held within [centre / ratio, centre * ratio] (centre > 0). */
@@ -53,6 +56,16 @@ static double bounded(double v, double centre, double ratio)
     const double lo = centre / ratio;
     const double hi = centre * ratio;
     return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* The share of an estimate in use, one step further (at most 1). An estimate that replaced the
+ * model's value at once would step the inverse's gain and with it u_ff: a transient of about
+ * 20 ms, which a drive correction between runs cannot remove (it was the largest error left on
+ * the qualification sequence after correction, with the plant 20 % off). */
+static double grown_share(double share, double step)
+{
+    const double next = share + step;
+    return next < 1.0 ? next : 1.0;
 }
 
 void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cfg,
@@ -99,10 +112,16 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
             a->sum_z_u = lambda * a->sum_z_u + z * u_f;
             a->sum_u_u = lambda * a->sum_u_u + u_f * u_f;
             ++a->valve_updates;
-            if (a->sum_u_u >
-                cfg->min_weight * cfg->min_command_V * cfg->min_command_V / tick_s) {
-                a->valve_gain = bounded(a->sum_z_u / a->sum_u_u, a->model_valve_gain,
-                                        cfg->bound_ratio);
+            {
+                const double threshold =
+                    cfg->min_weight * cfg->min_command_V * cfg->min_command_V / tick_s;
+                if (a->sum_u_u > threshold) {
+                    const double fit = bounded(a->sum_z_u / a->sum_u_u, a->model_valve_gain,
+                                               cfg->bound_ratio);
+                    a->valve_share = grown_share(a->valve_share, a->share_step);
+                    a->valve_gain =
+                        a->model_valve_gain + a->valve_share * (fit - a->model_valve_gain);
+                }
             }
         }
     }
@@ -134,8 +153,12 @@ void sdre_adaptation_update(sdre_adaptation *a, const sdre_adaptation_config *cf
             if (isfinite(k) && isfinite(c) && k > 0.0) {
                 /* |edge| near the model's, on the model's side */
                 const double e = bounded(fabs(c / k), fabs(model_edge), cfg->bound_ratio);
-                a->flow_gain[side] = bounded(k, a->model_gain[side], cfg->bound_ratio);
-                a->edge_V[side] = side == 0 ? e : -e;
+                const double gain = bounded(k, a->model_gain[side], cfg->bound_ratio);
+                const double share = grown_share(a->share[side], a->share_step);
+                a->share[side] = share;
+                a->flow_gain[side] =
+                    a->model_gain[side] + share * (gain - a->model_gain[side]);
+                a->edge_V[side] = model_edge + share * ((side == 0 ? e : -e) - model_edge);
             }
         }
     }

@@ -11,7 +11,8 @@
  * fitted by recursive least squares with exponential forgetting, Q_L = k_q (ve s) +
  * (k_q v_edge)(-s), s = sqrt(P_s - |P_L|), over ticks where the spool is well outside the dead
  * band and the command is not at a DAC limit (the freeze), after a start-up time, bounded to a
- * band around the model's values. The estimate is not a gradient on the tracking error: its error does not drive its own
+ * band around the model's values, and blended in from the model's value over blend_in_s of
+ * updates (a sudden replacement would step u_ff). The estimate is not a gradient on the tracking error: its error does not drive its own
  * update, and with a time constant far above the loop's (1 s against tens of ms) the loop sees a
  * slowly varying feed-forward scale.
  */
@@ -44,6 +45,10 @@ typedef struct sdre_adaptation_config {
                                       default 2 */
     double min_command_V;        /**< valve gain: |filtered command| below this is not used
                                       (V), > 0; default 0.2 */
+    double blend_in_s;           /**< an estimate replaces the model's value gradually, its share
+                                      growing from 0 to 1 over this much time of the ticks that
+                                      update it (s), >= 0; default 0.05: a sudden replacement
+                                      steps u_ff. 0 (or up to one tick): at once */
 } sdre_adaptation_config;
 
 /** Estimator state: index 0 is the positive side (k_qp, ve > v_ep), 1 the negative (k_qn).
@@ -62,12 +67,16 @@ typedef struct sdre_adaptation {
     double sums[2][5];      /**< forgetting sums of the regression Q_L = k a + c b, a = ve s,
                                  b = -s, s = sqrt(P_s - |P_L|), c = k v_edge: a a, a b, b b,
                                  Q_L a, Q_L b */
-    double flow_gain[2];    /**< the estimates in use (m^3/(s V Pa^0.5)) */
+    double flow_gain[2];    /**< the estimates in use, model + share (fit - model)
+                                 (m^3/(s V Pa^0.5)) */
     double edge_V[2];       /**< the dead-band edges in use (V): v_ep, v_en */
     double model_gain[2];   /**< the model's values, the start and the centre of the bounds */
     double valid_time_s;    /**< time of valid ticks so far (s) */
     double forgetting;      /**< exp(-tick / time constant), per tick (-) */
     uint32_t updates[2];    /**< ticks that updated each side */
+    double share[2];        /**< each side's share of its estimate in use, 0..1 (-) */
+    double valve_share;     /**< the valve gain's share of its estimate in use, 0..1 (-) */
+    double share_step;      /**< a share's growth per update tick: tick / blend_in_s, at most 1 */
 } sdre_adaptation;
 
 /** @brief Fill @p cfg with the defaults (documented on each field). */

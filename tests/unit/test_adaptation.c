@@ -83,6 +83,78 @@ static void test_recovers_edges(void **state)
     ASSERT_CLOSE(a.flow_gain[1], 1.1 * p.flow_gain_neg, 1e-9, 0.0);
 }
 
+/* An estimate takes over from the model's value along a ramp: its share grows by
+ * tick / blend_in_s on every tick that updates it, so the value in use is
+ * model + share (fit - model) and moves by at most (fit - model) tick / blend_in_s a tick,
+ * where at once it stepped by the whole difference. With blend_in_s = 0 it is the fit at once. */
+static void test_blend_in(void **state)
+{
+    sdre_model_params p;
+    sdre_adaptation_config cfg;
+    sdre_adaptation a, b;
+    const double true_gain = 0.75 * 6.15e-7;
+    const double true_ke = 0.8 * 0.49;
+    uint32_t first = 0u, full = 0u;
+    double largest[3] = {0.0, 0.0, 0.0}, previous[3];
+    int i;
+    (void)state;
+    sdre_model_params_default(&p);
+    sdre_adaptation_config_default(&cfg);
+    assert_true(cfg.blend_in_s == 0.05);
+    /* the swing of run(), one tick at a time, on a valve with other gains and edges, watching
+     * the values in use: the positive side's flow gain and edge, and the valve gain */
+    sdre_adaptation_init(&a, &cfg, &p, 1e6, TICK_S);
+    g_edge_factor = 1.25;
+    previous[0] = a.flow_gain[0];
+    previous[1] = a.edge_V[0];
+    previous[2] = a.valve_gain;
+    for (i = 0; i < 3000; ++i) {
+        const double phase = 2.0 * 3.14159265358979 * (double)i * TICK_S;
+        const double sn = sin(phase);
+        const double ve = sn >= 0.0 ? p.deadband_pos_V + 0.5 + 2.0 * sn
+                                    : p.deadband_neg_V - 0.5 + 2.0 * sn;
+        double x[SDRE_MODEL_N];
+        int j;
+        state_on_orifice(&p, sn >= 0.0 ? true_gain : p.flow_gain_neg, ve, 1e6 * sn, x);
+        sdre_adaptation_update(&a, &cfg, &p, x, (ve - p.spool_bias_V) / true_ke, false, TICK_S);
+        {
+            const double in_use[3] = {a.flow_gain[0], a.edge_V[0], a.valve_gain};
+            for (j = 0; j < 3; ++j) {
+                largest[j] = fmax(largest[j], fabs(in_use[j] - previous[j]));
+                previous[j] = in_use[j];
+            }
+        }
+        if (first == 0u && a.share[0] > 0.0) {
+            first = a.updates[0];
+            /* the first step is one share step of the way */
+            ASSERT_CLOSE(a.share[0], TICK_S / cfg.blend_in_s, 1e-12, 0.0);
+        }
+        if (full == 0u && a.share[0] == 1.0) {
+            full = a.updates[0];
+        }
+    }
+    g_edge_factor = 1.0;
+    /* 50 update ticks from the first share to the whole estimate, and no step larger than about
+     * one share step of the difference (the fits move little on exact data) */
+    assert_true(first > 0u && full == first + 49u);
+    assert_true(largest[0] <= 1.05 * (p.flow_gain_pos - true_gain) * TICK_S / cfg.blend_in_s);
+    assert_true(largest[1] <= 1.05 * 0.25 * p.deadband_pos_V * TICK_S / cfg.blend_in_s);
+    /* the valve gain's fit still settles while its share grows (0.011 a tick measured, of a
+     * difference of 0.098 that it took in one step before) */
+    assert_true(largest[2] <= 0.2 * (p.valve_input_gain - true_ke));
+    ASSERT_CLOSE(a.flow_gain[0], true_gain, 1e-9, 0.0);
+    ASSERT_CLOSE(a.edge_V[0], 1.25 * p.deadband_pos_V, 1e-9, 0.0);
+    ASSERT_CLOSE(a.valve_gain, true_ke, 2e-3, 0.0);
+    assert_true(a.valve_share == 1.0);
+    /* at once: the same data, the whole fit on the first qualifying tick */
+    cfg.blend_in_s = 0.0;
+    sdre_adaptation_init(&b, &cfg, &p, 1e6, TICK_S);
+    assert_true(b.share_step == 1.0);
+    run(&b, &cfg, &p, true_gain, p.flow_gain_neg, p.valve_input_gain, 3000, false);
+    assert_true(b.share[0] == 1.0);
+    ASSERT_CLOSE(b.flow_gain[0], true_gain, 1e-9, 0.0);
+}
+
 static void test_guards(void **state)
 {
     sdre_model_params p;
@@ -143,6 +215,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recovers_gains),
         cmocka_unit_test(test_recovers_edges),
+        cmocka_unit_test(test_blend_in),
         cmocka_unit_test(test_guards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -104,6 +104,15 @@ static void test_adaptation_config_ranges(void **state)
     cfg.start_after_s = (double)NAN;
     assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_INVALID_INPUT);
     sdre_adaptation_config_default(&cfg);
+    cfg.blend_in_s = 0.0; /* >= 0: at once */
+    assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_OK);
+    cfg.blend_in_s = -1e-3;
+    assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_INVALID_INPUT);
+    cfg.blend_in_s = (double)NAN;
+    assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_INVALID_INPUT);
+    cfg.blend_in_s = (double)INFINITY;
+    assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_INVALID_INPUT);
+    sdre_adaptation_config_default(&cfg);
     cfg.bound_ratio = 1.0; /* r > 1 */
     assert_int_equal(sdre_adaptation_config_check(&cfg), SDRE_INVALID_INPUT);
     cfg.bound_ratio = (double)INFINITY;
