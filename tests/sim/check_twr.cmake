@@ -3,7 +3,8 @@
 #         -DPYTHON=python3 -DGENERATOR=make_record.py] [-DFIRST_MIN_M=..] [-DFIFTH_MAX_M=..]
 #         [-DLATE_MAX_M=..] [-DLATE_RMS_M=..] [-DDRIVE_ROWS=..] [-DSIL=sdre-sil] -P this
 # With RECORD_ARGS the record is made first and given as --trajectory. Asserted on the metrics
-# JSON: every run fault-free; iteration 1's max |y_true - r| above FIRST_MIN_M (there is
+# JSON: every run fault-free; each update's gain the schedule's (gain for the first
+# settled_after, settled_gain after); iteration 1's max |y_true - r| above FIRST_MIN_M (there is
 # something to correct), iteration 5's <= FIFTH_MAX_M; every iteration 6..ITERATIONS keeps max
 # <= LATE_MAX_M and rms <= LATE_RMS_M (no divergence); the drive written has DRIVE_ROWS rows;
 # with SIL, iteration 1's max error is the one sdre-sil reports for the same options.
@@ -47,6 +48,22 @@ if(DEFINED FIRST_MIN_M AND NOT first GREATER FIRST_MIN_M)
   message(FATAL_ERROR "iteration 1: max error ${first} m, not above ${FIRST_MIN_M} m: the case "
                       "shows no correction")
 endif()
+# the gain schedule: settled_after updates at gain, then settled_gain
+string(JSON gain GET "${text}" gain)
+string(JSON settled_gain GET "${text}" settled_gain)
+string(JSON settled_after GET "${text}" settled_after)
+foreach(i RANGE 0 ${last})
+  string(JSON g GET "${text}" iterations ${i} gain)
+  if(i LESS settled_after)
+    set(expected ${gain})
+  else()
+    set(expected ${settled_gain})
+  endif()
+  if(NOT g EQUAL expected AND NOT g STREQUAL expected)
+    math(EXPR n "${i} + 1")
+    message(FATAL_ERROR "iteration ${n}: gain ${g}, expected ${expected}")
+  endif()
+endforeach()
 foreach(i RANGE 5 ${last})
   string(JSON m GET "${text}" iterations ${i} max_abs_error_m)
   string(JSON r GET "${text}" iterations ${i} rms_error_m)

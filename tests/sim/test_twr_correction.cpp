@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "sdre_twr_correction.hpp"
@@ -131,6 +132,29 @@ int main()
     check(first > 1e-3, "run 1 max error (m)", first, 1e-3);
     check(fifth < 1e-3 * first, "run 6 (5 updates) max error (m)", fifth, 1e-3 * first);
     check(worst_late <= fifth * 1.01, "runs 7-20 max error (m)", worst_late, fifth * 1.01);
+
+    // set_gain: the update is linear in g, so the correction at 0.4 is half that at 0.8 on the
+    // same run, to rounding; outside (0, 2) it throws and keeps g
+    {
+        sdre_twr::DriveCorrection at_gain(cfg, n), at_half(cfg, n);
+        const std::vector<double> y = loop(r);
+        at_half.set_gain(0.5 * cfg.gain);
+        const sdre_twr::CorrectionStep full = at_gain.next(r, r, y);
+        const sdre_twr::CorrectionStep half = at_half.next(r, r, y);
+        check(std::fabs(half.correction_rms_m - 0.5 * full.correction_rms_m) <=
+                  1e-12 * full.correction_rms_m,
+              "correction rms at half the gain (m)", half.correction_rms_m,
+              0.5 * full.correction_rms_m);
+        bool threw = false;
+        try {
+            at_half.set_gain(2.0);
+        } catch (const std::invalid_argument &) {
+            threw = true;
+        }
+        const sdre_twr::CorrectionStep again = at_half.next(r, r, y);
+        check(threw && again.correction_rms_m == half.correction_rms_m,
+              "set_gain(2) refused, the gain kept", again.correction_rms_m, half.correction_rms_m);
+    }
 
     // the stroke clips the drive
     {

@@ -60,6 +60,9 @@ void usage(std::FILE *f)
         "L (r - y), L = g Q conj(H) / (|H|^2 + eps), H estimated from the runs.\n"
         "  --iterations N        runs, the first one with the uncorrected reference (default 5)\n"
         "  --twr-gain G          g, 0 < G < 2 (default 0.8)\n"
+        "  --twr-settled-gain G  g from update N+1 on, 0 < G < 2 (default 0.6): less of each\n"
+        "                        run's noise fed back once the error has settled\n"
+        "  --twr-settled-after N updates at --twr-gain before it (default 4; simulated mode)\n"
         "  --twr-bandwidth HZ    Q's half-gain frequency (default 10)\n"
         "  --twr-regularisation EPS  (default 0.01)\n"
         "  --twr-start S         ignore the error before S/2, fade it in up to S (s; default:\n"
@@ -144,6 +147,19 @@ bool parse_twr_args(int argc, char **argv, TwrOptions *t, std::vector<char *> *r
                 *message = "--twr-gain: 0 < G < 2";
                 return false;
             }
+        } else if (a == "--twr-settled-gain") {
+            if (!number(&t->correction.settled_gain)) return false;
+            if (!(t->correction.settled_gain > 0.0 && t->correction.settled_gain < 2.0)) {
+                *message = "--twr-settled-gain: 0 < G < 2";
+                return false;
+            }
+        } else if (a == "--twr-settled-after") {
+            if (!number(&x)) return false;
+            if (!(x >= 0.0 && x <= 1000.0 && x == std::floor(x))) {
+                *message = "--twr-settled-after: a whole number 0..1000";
+                return false;
+            }
+            t->correction.settled_after = static_cast<long>(x);
         } else if (a == "--twr-bandwidth") {
             if (!number(&t->correction.bandwidth_hz)) return false;
             if (!(t->correction.bandwidth_hz > 0.0)) {
@@ -316,6 +332,7 @@ struct IterationRow {
     double measured_rms_error_m = NAN;
     double correction_rms_m = NAN;     // of the update computed after this run
     double correction_max_m = NAN;
+    double gain = NAN;                 // g of that update
     double max_abs_position_m = NAN;
     double max_abs_u_V = NAN;
     unsigned long saturated_ticks = 0;
@@ -341,6 +358,7 @@ void json_row(std::FILE *f, const IterationRow &r)
     json_number(f, "measured_rms_error_m", r.measured_rms_error_m);
     json_number(f, "correction_rms_m", r.correction_rms_m);
     json_number(f, "correction_max_abs_m", r.correction_max_m);
+    json_number(f, "gain", r.gain);
     json_number(f, "max_abs_position_m", r.max_abs_position_m);
     json_number(f, "max_abs_u_V", r.max_abs_u_V);
     std::fprintf(f, "\"saturated_ticks\": %lu, \"faults\": %lu, \"clipped_samples\": %lu}",
@@ -358,6 +376,8 @@ bool write_metrics(const std::string &path, const TwrOptions &t, const std::stri
     }
     std::fprintf(f, "{\n  \"tool\": \"sdre-twr\", \"mode\": \"%s\", ", mode.c_str());
     json_number(f, "gain", t.correction.gain);
+    json_number(f, "settled_gain", t.correction.settled_gain);
+    json_number(f, "settled_after", static_cast<double>(t.correction.settled_after));
     json_number(f, "bandwidth_hz", t.correction.bandwidth_hz);
     json_number(f, "regularisation", t.correction.regularisation);
     json_number(f, "start_s", t.correction.start_s);
@@ -535,6 +555,7 @@ int rig_mode(TwrOptions &t)
     const sdre_twr::CorrectionStep step = corr.next(drive[1], r, y);
     IterationRow row;
     row.iteration = 1;
+    row.gain = t.correction.gain; // one update: the caller's schedule
     row.measured_max_error_m = step.measured_max_error_m;
     row.measured_rms_error_m = step.measured_rms_error_m;
     row.correction_rms_m = step.correction_rms_m;
@@ -704,6 +725,12 @@ int sim_mode(TwrOptions &t, std::vector<char *> &rest)
             }
             corr->add_pair(drive, rec.measured, probe, id.measured);
         }
+        // the schedule: settled_after updates at gain, then settled_gain (both checked with
+        // the options)
+        if (k == t.correction.settled_after + 1) {
+            corr->set_gain(t.correction.settled_gain);
+        }
+        row.gain = corr->gain();
         const sdre_twr::CorrectionStep step = corr->next(drive, target, rec.measured);
         row.measured_max_error_m = step.measured_max_error_m;
         row.measured_rms_error_m = step.measured_rms_error_m;

@@ -158,6 +158,14 @@ std::complex<double> DriveCorrection::response(std::size_t bin) const
     return (cross_smooth_[bin] + lambda) / (drive_power_smooth_[bin] + lambda);
 }
 
+void DriveCorrection::set_gain(double gain)
+{
+    if (!(gain > 0.0) || !(gain < 2.0)) {
+        throw std::invalid_argument("drive correction: 0 < gain < 2");
+    }
+    config_.gain = gain;
+}
+
 std::complex<double> DriveCorrection::learning(std::size_t bin) const
 {
     const std::complex<double> h = response(bin);

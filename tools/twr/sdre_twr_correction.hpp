@@ -15,6 +15,10 @@ namespace sdre_twr {
 struct CorrectionConfig {
     double sample_period_s = 1e-3; /**< of drive, target and measurement (s) */
     double gain = 0.8;             /**< g: the share of the estimated error removed per run (-) */
+    double settled_gain = 0.6;     /**< the gain from update settled_after + 1 on (simulated
+                                        mode): the steady state feeds g/(2 - g) of a run's
+                                        noise response into the next drive (-) */
+    long settled_after = 4;        /**< updates at gain before settled_gain takes over (>= 0) */
     double bandwidth_hz = 10.0;    /**< B: Q(f) = 1 / (1 + (f/B)^4), half gain at B (Hz) */
     double regularisation = 0.01;  /**< eps: bounds |L| by g / (2 sqrt(eps)) where |H| falls */
     double smoothing_hz = 0.25;    /**< the spectra are averaged over +/- this (Hz) */
@@ -50,6 +54,10 @@ public:
     void add_pair(const std::vector<double> &drive_a, const std::vector<double> &measured_a,
                   const std::vector<double> &drive_b, const std::vector<double> &measured_b);
 
+    /** Sets g for the next updates (the simulated loop's schedule). Throws
+     *  std::invalid_argument outside 0 < @p gain < 2. */
+    void set_gain(double gain);
+
     /** The next drive from the last run (its drive, the target and the measured position). */
     CorrectionStep next(const std::vector<double> &drive, const std::vector<double> &target,
                         const std::vector<double> &measured) const;
@@ -68,6 +76,8 @@ public:
     /** Frequency of bin @p bin (Hz). */
     double bin_hz(std::size_t bin) const;
 
+    /** g of the next update. */
+    double gain() const { return config_.gain; }
     std::size_t fft_size() const { return fft_size_; }
     std::size_t pairs() const { return pairs_; }
     std::size_t smoothing_bins() const { return smoothing_bins_; }
