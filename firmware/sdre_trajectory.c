@@ -254,9 +254,11 @@ static double smoothed_at(const sdre_trajectory_smoother *s, size_t i)
     return r.y[0];
 }
 
-/* One pass over the table of @p s into out (out[i] = table[i] + m_i - Y_i, the header's rule);
- * out must not be the table. Returns the samples whose correction is not zero. */
-static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, double fall, double *out)
+/* One pass over the table of @p s into out (out[i] = table[i] + m_i - Y_i, the header's rule,
+ * m the followers' mean weighted by @p lead); out must not be the table. Returns the samples
+ * whose correction is not zero. */
+static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, double fall,
+                           double lead, double *out)
 {
     const size_t n = s->table.count;
     double backward = 0.0;
@@ -266,15 +268,17 @@ static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, doubl
     for (i = 1u; i < n; ++i) {
         out[i] = step_toward(out[i - 1u], smoothed_at(s, i), fall, rise);
     }
-    /* backward follower (in reverse time a rise is a fall), averaged in, the correction added
-     * to the table */
+    /* backward follower (in reverse time a rise is a fall; it leads), weighted in, the
+     * correction added to the table */
     for (k = 0u; k < n; ++k) {
         const size_t i_back = n - 1u - k;
         const double y = smoothed_at(s, i_back);
         double correction;
         backward = k > 0u ? step_toward(backward, y, rise, fall) : y;
         /* equal followers (Y inside the limits) leave the sample exactly as it is */
-        correction = out[i_back] == backward ? 0.0 : 0.5 * (out[i_back] + backward) - y;
+        correction = out[i_back] == backward
+                         ? 0.0
+                         : out[i_back] + lead * (backward - out[i_back]) - y;
         out[i_back] = s->table.position_m[i_back] + correction;
         if (correction != 0.0) {
             ++changed;
@@ -285,7 +289,7 @@ static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, doubl
 
 sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
                                         double rise_limit_m_s, double fall_limit_m_s,
-                                        double *shaped_m, double *work_m,
+                                        double lead_share, double *shaped_m, double *work_m,
                                         sdre_trajectory_speed_shaping *report)
 {
     double rise, fall, largest = 0.0;
@@ -293,6 +297,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
 
     if (smoother == NULL || shaped_m == NULL || work_m == NULL || !smoother->ready ||
         !sdre_finite_positive(rise_limit_m_s) || !sdre_finite_positive(fall_limit_m_s) ||
+        !(lead_share >= 0.0 && lead_share <= 1.0) ||
         shaped_m == smoother->table.position_m || work_m == smoother->table.position_m ||
         work_m == shaped_m) {
         return SDRE_INVALID_INPUT;
@@ -301,7 +306,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
     rise = rise_limit_m_s * smoother->table.sample_period_s;
     fall = fall_limit_m_s * smoother->table.sample_period_s;
 
-    if (shaping_pass(smoother, rise, fall, shaped_m) != 0u) {
+    if (shaping_pass(smoother, rise, fall, lead_share, shaped_m) != 0u) {
         /* the smoothing of the correction lets narrow stretches overshoot the limit: limit the
          * shaped table's own smoothed reference again (a pass that finds nothing to change
          * copies the table exactly, so the fixed count needs no early exit) */
@@ -309,7 +314,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
         size_t pass;
         current.table.position_m = shaped_m;
         for (pass = 1u; pass < SDRE_TRAJECTORY_SHAPING_PASSES; ++pass) {
-            (void)shaping_pass(&current, rise, fall, work_m);
+            (void)shaping_pass(&current, rise, fall, lead_share, work_m);
             (void)memcpy(shaped_m, work_m, n * sizeof(double));
         }
     }

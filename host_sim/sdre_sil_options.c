@@ -155,6 +155,17 @@ static sdre_sil_option_status set_speed_shaping(sdre_sil_options *o, const char 
     return SDRE_SIL_OPTION_SET;
 }
 
+static sdre_sil_option_status set_speed_shaping_lead(sdre_sil_options *o, const char *v,
+                                                     char *message, size_t message_len)
+{
+    double share;
+    if (!parse_double(v, &share) || !(share >= 0.0 && share <= 1.0)) {
+        REFUSE("bad speed-shaping lead share '%s' (0 to 1)", v);
+    }
+    o->speed_shaping_lead_share = share;
+    return SDRE_SIL_OPTION_SET;
+}
+
 static sdre_sil_option_status set_controller(sdre_sil_options *o, const char *v, char *message,
                                              size_t message_len)
 {
@@ -577,6 +588,11 @@ static const sdre_sil_option option_table[] = {
      "spreading each shortfall before and after it\n"
      "(default: the DAC's limit, 10 V; 0: off; docs/tracking.md)",
      set_speed_shaping},
+    {"speed-shaping-lead", SDRE_SIL_ARG_NUMBER, "S", false,
+     "the share of each shortfall the shaped table leads\n"
+     "by before its stretch, the rest lagged after it (0 to 1;\n"
+     "default " SIL_STRINGIFY(SDRE_TRAJECTORY_SHAPING_LEAD_SHARE) ": the piston lags at the valve's limit)",
+     set_speed_shaping_lead},
     {"controller", SDRE_SIL_ARG_TEXT, "MODE", false,
      "paper (default): the paper's SDRE law; tracking: model-\n"
      "inverse reference and feed-forward (docs/tracking.md)",
@@ -672,6 +688,7 @@ void sdre_sil_options_default(sdre_sil_options *o)
     o->duration_s = (double)NAN;
     o->trajectory_bandwidth_hz = SDRE_SIL_TRAJECTORY_BANDWIDTH_HZ;
     o->speed_shaping_command_V = (double)NAN; /* the DAC's limit */
+    o->speed_shaping_lead_share = SDRE_TRAJECTORY_SHAPING_LEAD_SHARE;
 }
 
 size_t sdre_sil_option_count(void)

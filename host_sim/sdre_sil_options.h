@@ -48,6 +48,9 @@ typedef struct sdre_sil_options {
                                                     speed at this command (V, > 0; 0: off;
                                                     NaN, the default: the DAC's limit, the
                                                     smaller of dac_max_V and -dac_min_V) */
+    double speed_shaping_lead_share;           /**< the share of each shortfall the shaped
+                                                    table leads by, in [0, 1] (default
+                                                    SDRE_TRAJECTORY_SHAPING_LEAD_SHARE) */
     char protocol_spec[SDRE_SIL_PATH_MAX];     /**< --protocol: a protocol file or
                                                     "qualification:D=..,T=..[,N=..]"
                                                     (sdre_sim_protocol_io.h), "" for none */

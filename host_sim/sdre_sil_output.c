@@ -306,6 +306,7 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
                                                     ? r->shaping_largest_shift_m
                                                     : (double)NAN);
     list[n++] = count("speed_shaping_samples", r->shaping_shifted_samples);
+    list[n++] = number("speed_shaping_lead_share", r->shaping_lead_share);
     list[n++] = count("faults", m->faults);
     list[n++] = number("first_fault_s", m->first_fault_s);
     list[n] = text("fault_names", r->fault_names_text);

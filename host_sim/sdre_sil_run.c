@@ -233,12 +233,14 @@ static sdre_sil_run_status shape_trajectory(const sdre_sil_options *o, sdre_sim_
         snprintf(message, message_len, "out of memory");
         return SDRE_SIL_RUN_SETUP_FAILED;
     }
-    /* the smoother is initialised, so neither call can refuse */
-    (void)sdre_trajectory_limit_speed(&cfg->reference.smoother, rise_m_s, fall_m_s, *shaped,
-                                      work, &shaping);
+    /* the smoother is initialised and the options hold the lead share in [0, 1], so neither
+     * call can refuse */
+    (void)sdre_trajectory_limit_speed(&cfg->reference.smoother, rise_m_s, fall_m_s,
+                                      o->speed_shaping_lead_share, *shaped, work, &shaping);
     free(work);
     result->shaping_rise_limit_m_s = rise_m_s;
     result->shaping_fall_limit_m_s = fall_m_s;
+    result->shaping_lead_share = o->speed_shaping_lead_share;
     result->shaping_largest_shift_m = shaping.largest_shift_m;
     result->shaping_shifted_samples = shaping.shifted_samples;
     if (shaping.shifted_samples == 0u) {
@@ -447,6 +449,7 @@ sdre_sil_run_status sdre_sil_run(const sdre_sil_options *o, const sdre_sil_hooks
     memset(&shaping_target, 0, sizeof shaping_target);
     result->shaping_rise_limit_m_s = (double)NAN; /* no shaping until shape_trajectory() */
     result->shaping_fall_limit_m_s = (double)NAN;
+    result->shaping_lead_share = (double)NAN;
     sdre_sim_cycles_init(&cycles, SDRE_SIM_CYCLES_EXTREME_FRACTION); /* allocates nothing yet */
     *cfg = o->sil;
     if (sdre_model_params_check(&cfg->rig.plant.model) != SDRE_OK) {

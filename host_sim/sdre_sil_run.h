@@ -53,6 +53,7 @@ typedef struct sdre_sil_result {
      *  are NaN when it was off. */
     double shaping_rise_limit_m_s;  /**< the model's rising cruising speed at the command */
     double shaping_fall_limit_m_s;  /**< the falling one (a magnitude) */
+    double shaping_lead_share;      /**< the share of a shortfall led by (--speed-shaping-lead) */
     double shaping_largest_shift_m; /**< max |shaped - file| (m); 0: nothing reshaped */
     size_t shaping_shifted_samples; /**< samples the shaping moved */
     sdre_sim_sil_outcome outcome;

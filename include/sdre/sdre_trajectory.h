@@ -157,9 +157,18 @@ typedef struct sdre_trajectory_speed_shaping {
  *  four passes leave 0.006-0.013 m/s. */
 #define SDRE_TRAJECTORY_SHAPING_PASSES 4u
 
+/** The default share of a stretch's shortfall that the shaped motion takes as lead before the
+ *  stretch (the rest is lag after it): the backward follower's weight in the mean of the two
+ *  followers. More than half because the piston itself falls behind while the valve is at its
+ *  limit (0.3-0.4 mm over a 0.1 s stretch of the test records, from the approach to the limit
+ *  speed and the last per mil of capacity), so a shaped motion that leads more than it lags
+ *  leaves equal errors on both sides. 0.6 on twenty-four records beyond the valve's capacity: the
+ *  largest error 1.34 mm instead of 1.53 mm at 0.5 (docs/tracking.md, "Records"). */
+#define SDRE_TRAJECTORY_SHAPING_LEAD_SHARE 0.6
+
 /**
  * @brief Reshape a smoother's table so that the smoothed reference is nowhere faster than the
- *        actuator can move, spreading each shortfall evenly before and after the stretch that
+ *        actuator can move, spreading each shortfall before and after the stretch that
  *        asks for it (the table is known in advance, so the shaped motion may lead the table).
  *
  * A follower that runs at the speed limit through a stretch where the reference is faster falls
@@ -167,11 +176,13 @@ typedef struct sdre_trajectory_speed_shaping {
  * On the smoothed reference Y sampled at the table's times, the forward follower f
  * (f_i = f_{i-1} + clamp(Y_i - f_{i-1}, -fall dt, rise dt), from the first sample) lags by up to
  * D at a stretch's end; the backward follower b (the same rule run from the last sample to the
- * first) leads by up to D at its start. Their mean m = (f + b)/2 is speed-limited (each step is
- * the mean of two limited steps) and has no phase lag; around one stretch f and b err to opposite
- * sides of Y, so m is within D/2 of Y, the least any speed-limited motion can reach. The shaped
- * table is the table plus m - Y: the smoother of it gives Y's own smoothing plus that of the
- * correction. The limiter works on Y rather than on the samples so that a record's noise floor,
+ * first) leads by up to D at its start. Their weighted mean m = s b + (1 - s) f, s the lead
+ * share, is speed-limited (each step is a weighted mean of two limited steps); around one
+ * stretch f and b err to opposite sides of Y, so m leads by up to s D before the stretch and lags
+ * by up to (1 - s) D after it. At s = 1/2 that is D/2 either side, the least any speed-limited
+ * motion can reach, with no phase lag; a larger s leaves room for the piston's own lag at the
+ * valve's limit (SDRE_TRAJECTORY_SHAPING_LEAD_SHARE). The shaped table is the table plus m - Y:
+ * the smoother of it gives Y's own smoothing plus that of the correction. The limiter works on Y rather than on the samples so that a record's noise floor,
  * fast from sample to sample, does not take up the speed margin. Smoothing the correction lets a
  * narrow stretch overshoot the limit, so the pass is repeated on the shaped table's own smoothed
  * reference, SDRE_TRAJECTORY_SHAPING_PASSES times in all. Where Y stays inside the limits,
@@ -185,6 +196,8 @@ typedef struct sdre_trajectory_speed_shaping {
  * @param smoother       an initialised smoother (sdre_trajectory_smoother_init()) of the table.
  * @param rise_limit_m_s largest rising speed (m/s), finite and > 0.
  * @param fall_limit_m_s largest falling speed (m/s), finite and > 0.
+ * @param lead_share     the share s of each shortfall taken as lead before its stretch, in
+ *                       [0, 1] (1/2: evenly; SDRE_TRAJECTORY_SHAPING_LEAD_SHARE, the default).
  * @param shaped_m       the shaped positions (m), smoother->table.count entries, the caller's;
  *                       must not overlap the table's positions (the backward pass reads them
  *                       after the forward pass wrote this array).
@@ -192,12 +205,13 @@ typedef struct sdre_trajectory_speed_shaping {
  * @param report         NULL, or what the shaping did.
  * @return SDRE_OK (@p shaped_m and @p report written, @p work_m clobbered); SDRE_INVALID_INPUT
  *         for NULL @p smoother, @p shaped_m or @p work_m, a smoother not initialised, a limit
- *         not finite or <= 0, or two of the three arrays the same (@p shaped_m, @p work_m and
+ *         not finite or <= 0, a lead share outside [0, 1] or NaN, or two of the three arrays
+ *         the same (@p shaped_m, @p work_m and
  *         @p report untouched).
  */
 sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
                                         double rise_limit_m_s, double fall_limit_m_s,
-                                        double *shaped_m, double *work_m,
+                                        double lead_share, double *shaped_m, double *work_m,
                                         sdre_trajectory_speed_shaping *report);
 
 #ifdef __cplusplus

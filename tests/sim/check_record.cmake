@@ -1,12 +1,14 @@
 # A band-limited displacement record (make_record.py) through sdre-sil's tracking mode:
 #   cmake -DPYTHON=python3 -DGENERATOR=make_record.py -DTOOL=sdre-sil -DCAPACITY=record_capacity
 #         -DWORK=dir -DSEED=11 -DPEAK_SPEED=0.3 -DRATE=1000 -DBANDWIDTH_HZ=8 -DMAX_ERROR_M=5e-4
-#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75]]   -P this
+#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75] [-DEVEN_RATIO=0.9]]   -P this
 # The run must complete, finite, fault-free, inside the 0.19 m stroke, with max |y - y_table| at
 # most MAX_ERROR_M. Without BEYOND the record must be inside the valve's capacity (deficit 0 by
 # record_capacity) and the speed shaping must leave it untouched; with BEYOND it must be beyond
 # (deficit > 0) and shaped, and with UNSHAPED_RATIO the same run without the shaping
-# (--speed-shaping 0) must be worse by that factor: the shaping earns its place.
+# (--speed-shaping 0) must be worse by that factor: the shaping earns its place; with EVEN_RATIO
+# so must the same run with the shortfall spread evenly (--speed-shaping-lead 0.5): the default
+# lead earns its place.
 #   cmake ... -DMODE=deterministic -P this: the same seed gives the same file, another seed not.
 file(MAKE_DIRECTORY ${WORK})
 set(record ${WORK}/record.csv)
@@ -67,7 +69,7 @@ function(run_record prefix)
   file(READ ${json} j)
   foreach(key completed max_abs_error_m rms_error_m max_abs_position_run_m max_abs_u_V faults
               fault_ticks saturated_ticks speed_limit_rise_m_s speed_shaping_shift_m
-              speed_shaping_samples)
+              speed_shaping_samples speed_shaping_lead_share)
     string(JSON value ERROR_VARIABLE missing GET "${j}" ${key})
     if(missing)
       set(value "n/a")
@@ -81,7 +83,8 @@ message(STATUS "record seed ${SEED}, ${RATE} Hz, peak speed ${PEAK_SPEED} m/s (s
                "${peak_speed}), smoother ${BANDWIDTH_HZ} Hz: max |error| ${max_abs_error_m} m "
                "(bound ${MAX_ERROR_M} m), rms ${rms_error_m} m, capacity deficit ${deficit} m "
                "over ${above} s; shaped to ${speed_limit_rise_m_s} m/s: ${speed_shaping_samples} "
-               "samples, by at most ${speed_shaping_shift_m} m; saturated ticks "
+               "samples, by at most ${speed_shaping_shift_m} m, lead share "
+               "${speed_shaping_lead_share}; saturated ticks "
                "${saturated_ticks}, max |u| ${max_abs_u_V} V, max |y| ${max_abs_position_run_m} m, "
                "faults ${faults}")
 if(NOT completed STREQUAL "ON" AND NOT completed STREQUAL "true")
@@ -122,5 +125,17 @@ if(DEFINED UNSHAPED_RATIO)
   if(NOT better EQUAL 1)
     message(FATAL_ERROR "shaped ${max_abs_error_m} m is not within ${UNSHAPED_RATIO} of the "
                         "unshaped ${unshaped_max_abs_error_m} m")
+  endif()
+endif()
+if(DEFINED EVEN_RATIO)
+  run_record(even_ --speed-shaping-lead 0.5)
+  set(compare "${max_abs_error_m} <= ${EVEN_RATIO} * ${even_max_abs_error_m}")
+  execute_process(COMMAND ${PYTHON} -B -c "print(int(${compare}))"
+                  OUTPUT_VARIABLE better OUTPUT_STRIP_TRAILING_WHITESPACE)
+  message(STATUS "the shortfall spread evenly: max |error| ${even_max_abs_error_m} m, saturated "
+                 "ticks ${even_saturated_ticks}")
+  if(NOT better EQUAL 1)
+    message(FATAL_ERROR "lead share ${speed_shaping_lead_share}: ${max_abs_error_m} m is not "
+                        "within ${EVEN_RATIO} of the even spread's ${even_max_abs_error_m} m")
   endif()
 endif()

@@ -668,7 +668,7 @@ static void test_speed_limit_ramp(void **state)
     /* the rise is 0.5 m in 0.5 s at 1 m/s; at 0.8 m/s it takes 0.625 s: D about 0.1 m less the
      * smoothing of the corners */
     assert_true(deficit > 0.09 && deficit < 0.1);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, limit, limit, sh_out, sh_work, &rep),
+    assert_int_equal(sdre_trajectory_limit_speed(&s, limit, limit, 0.5, sh_out, sh_work, &rep),
                      SDRE_OK);
     shaped_tb = tb;
     shaped_tb.position_m = sh_out;
@@ -696,6 +696,41 @@ static void test_speed_limit_ramp(void **state)
     assert_true(rep.shifted_samples > 100u && rep.shifted_samples < SHAPE_N);
 }
 
+/* The lead share s: the shaped motion leads by s D before the stretch and lags by (1 - s) D
+ * after it (the followers' weighted mean), still speed-limited; s = 1 is the backward follower
+ * alone (no lag after), s = 0 the forward one (no lead before). */
+static void test_speed_limit_lead_share(void **state)
+{
+    static const double shares[3] = {0.6, 1.0, 0.0};
+    /* the kernel's overshoot of the limit and dip below 0 at the shaped ramp's corners: a
+     * lone follower turns more sharply than the mean of two (2.6 % and 4.6 % measured) */
+    static const double overshoot[3] = {0.04, 0.06, 0.06};
+    sdre_trajectory_table tb, shaped_tb;
+    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_speed_shaping rep;
+    const double limit = 0.8;
+    double deficit, lo_v, hi_v, lo_d, hi_d;
+    int k;
+    (void)state;
+    ramp_table(1.0, &tb, &s);
+    deficit = deficit_beyond(&s, 1.0, limit);
+    for (k = 0; k < 3; ++k) {
+        const double share = shares[k];
+        assert_int_equal(
+            sdre_trajectory_limit_speed(&s, limit, limit, share, sh_out, sh_work, &rep),
+            SDRE_OK);
+        shaped_tb = tb;
+        shaped_tb.position_m = sh_out;
+        assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
+        smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+        assert_true(hi_v <= limit * (1.0 + overshoot[k]) && hi_v >= limit);
+        assert_true(lo_v >= -overshoot[k] * limit);
+        /* to 3 % of D, the symmetric case's accuracy (test_speed_limit_ramp) */
+        assert_true(fabs(hi_d - share * deficit) <= 0.03 * deficit);
+        assert_true(fabs(-lo_d - (1.0 - share) * deficit) <= 0.03 * deficit);
+    }
+}
+
 static void test_speed_limit_directions(void **state)
 {
     sdre_trajectory_table tb, shaped_tb;
@@ -706,7 +741,7 @@ static void test_speed_limit_directions(void **state)
     (void)state;
     /* a falling ramp: the fall limit acts, the rise limit does not */
     ramp_table(-1.0, &tb, &s);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.8, sh_out, sh_work, &rep), SDRE_OK);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.8, 0.5, sh_out, sh_work, &rep), SDRE_OK);
     shaped_tb = tb;
     shaped_tb.position_m = sh_out;
     assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
@@ -718,7 +753,7 @@ static void test_speed_limit_directions(void **state)
     {
         sdre_trajectory_speed_shaping harder;
         assert_int_equal(
-            sdre_trajectory_limit_speed(&s, 0.8, 0.5, sh_out, sh_work, &harder), SDRE_OK);
+            sdre_trajectory_limit_speed(&s, 0.8, 0.5, 0.5, sh_out, sh_work, &harder), SDRE_OK);
         assert_true(harder.largest_shift_m > 2.0 * rep.largest_shift_m);
     }
     /* a sine inside the limits (0.05 m at 1 Hz: 0.314 m/s) comes out bit for bit in one pass */
@@ -727,12 +762,12 @@ static void test_speed_limit_directions(void **state)
     }
     assert_int_equal(sdre_trajectory_smoother_init(&s, &tb, 8.0), SDRE_OK);
     memset(sh_out, 0xA5, sizeof sh_out);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, sh_out, sh_work, &rep), SDRE_OK);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, 0.5, sh_out, sh_work, &rep), SDRE_OK);
     assert_memory_equal(sh_out, sh_y, sizeof sh_y);
     assert_true(rep.largest_shift_m == 0.0);
     assert_int_equal(rep.shifted_samples, 0u);
     /* NULL report */
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
 }
 
 static void test_speed_limit_statuses(void **state)
@@ -758,15 +793,25 @@ static void test_speed_limit_statuses(void **state)
                       {&cold, sh_out, sh_work}, {&s, sh_y, sh_work}, {&s, sh_out, sh_y},
                       {&s, sh_out, sh_out}};
         for (k = 0; k < 7; ++k) {
-            assert_int_equal(sdre_trajectory_limit_speed(cases[k].smoother, 1.0, 1.0,
+            assert_int_equal(sdre_trajectory_limit_speed(cases[k].smoother, 1.0, 1.0, 0.5,
                                                          cases[k].shaped, cases[k].work, &rep),
                              SDRE_INVALID_INPUT);
         }
     }
+    {
+        /* a lead share outside [0, 1], or not a number */
+        const double bad_share[5] = {-0.01, 1.01, (double)NAN, (double)INFINITY,
+                                     -(double)INFINITY};
+        for (k = 0; k < 5; ++k) {
+            assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, 1.0, bad_share[k], sh_out,
+                                                         sh_work, &rep),
+                             SDRE_INVALID_INPUT);
+        }
+    }
     for (k = 0; k < 4; ++k) {
-        assert_int_equal(sdre_trajectory_limit_speed(&s, bad[k], 1.0, sh_out, sh_work, &rep),
+        assert_int_equal(sdre_trajectory_limit_speed(&s, bad[k], 1.0, 0.5, sh_out, sh_work, &rep),
                          SDRE_INVALID_INPUT);
-        assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, bad[k], sh_out, sh_work, &rep),
+        assert_int_equal(sdre_trajectory_limit_speed(&s, 1.0, bad[k], 0.5, sh_out, sh_work, &rep),
                          SDRE_INVALID_INPUT);
     }
     /* nothing written on a refusal */
@@ -797,6 +842,7 @@ int main(void)
         cmocka_unit_test(test_smoother_derivatives_consistent),
         cmocka_unit_test(test_smoother_ends_and_steps),
         cmocka_unit_test(test_speed_limit_ramp),
+        cmocka_unit_test(test_speed_limit_lead_share),
         cmocka_unit_test(test_speed_limit_directions),
         cmocka_unit_test(test_speed_limit_statuses),
     };
