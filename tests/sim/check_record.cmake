@@ -115,27 +115,23 @@ endif()
 if(NOT max_abs_error_m LESS_EQUAL MAX_ERROR_M)
   message(FATAL_ERROR "max |error| ${max_abs_error_m} m above ${MAX_ERROR_M} m")
 endif()
-if(DEFINED UNSHAPED_RATIO)
-  run_record(unshaped_ --speed-shaping 0)
-  set(compare "${max_abs_error_m} <= ${UNSHAPED_RATIO} * ${unshaped_max_abs_error_m}")
+# The default run against the same record with other options (ARGN): the default's max |error|
+# must be at most RATIO times the variant's. VARIANT names the variant in the messages.
+function(expect_better prefix ratio variant)
+  run_record(${prefix} ${ARGN})
+  set(compare "${max_abs_error_m} <= ${ratio} * ${${prefix}max_abs_error_m}")
   execute_process(COMMAND ${PYTHON} -B -c "print(int(${compare}))"
                   OUTPUT_VARIABLE better OUTPUT_STRIP_TRAILING_WHITESPACE)
-  message(STATUS "without the shaping: max |error| ${unshaped_max_abs_error_m} m, saturated "
-                 "ticks ${unshaped_saturated_ticks}")
+  message(STATUS "${variant}: max |error| ${${prefix}max_abs_error_m} m, saturated ticks "
+                 "${${prefix}saturated_ticks}")
   if(NOT better EQUAL 1)
-    message(FATAL_ERROR "shaped ${max_abs_error_m} m is not within ${UNSHAPED_RATIO} of the "
-                        "unshaped ${unshaped_max_abs_error_m} m")
+    message(FATAL_ERROR "the default's ${max_abs_error_m} m is not within ${ratio} of the "
+                        "${${prefix}max_abs_error_m} m ${variant}")
   endif()
+endfunction()
+if(DEFINED UNSHAPED_RATIO)
+  expect_better(unshaped_ ${UNSHAPED_RATIO} "without the shaping" --speed-shaping 0)
 endif()
 if(DEFINED EVEN_RATIO)
-  run_record(even_ --speed-shaping-lead 0.5)
-  set(compare "${max_abs_error_m} <= ${EVEN_RATIO} * ${even_max_abs_error_m}")
-  execute_process(COMMAND ${PYTHON} -B -c "print(int(${compare}))"
-                  OUTPUT_VARIABLE better OUTPUT_STRIP_TRAILING_WHITESPACE)
-  message(STATUS "the shortfall spread evenly: max |error| ${even_max_abs_error_m} m, saturated "
-                 "ticks ${even_saturated_ticks}")
-  if(NOT better EQUAL 1)
-    message(FATAL_ERROR "lead share ${speed_shaping_lead_share}: ${max_abs_error_m} m is not "
-                        "within ${EVEN_RATIO} of the even spread's ${even_max_abs_error_m} m")
-  endif()
+  expect_better(even_ ${EVEN_RATIO} "the shortfall spread evenly" --speed-shaping-lead 0.5)
 endif()

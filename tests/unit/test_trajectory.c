@@ -654,10 +654,26 @@ static double deficit_beyond(const sdre_trajectory_smoother *s, double sign, dou
     return d;
 }
 
+/* Shape the table of @p s (sdre_trajectory_limit_speed() into sh_out) and return the extremes
+ * of the shaped table's smoothed speed and of its distance from @p s (smoothed_extremes()). */
+static void shape_and_measure(const sdre_trajectory_table *tb, const sdre_trajectory_smoother *s,
+                              double rise, double fall, double share,
+                              sdre_trajectory_speed_shaping *rep, double *lo_v, double *hi_v,
+                              double *lo_d, double *hi_d)
+{
+    sdre_trajectory_table shaped_tb = *tb;
+    sdre_trajectory_smoother shaped_s;
+    assert_int_equal(sdre_trajectory_limit_speed(s, rise, fall, share, sh_out, sh_work, rep),
+                     SDRE_OK);
+    shaped_tb.position_m = sh_out;
+    assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
+    smoothed_extremes(&shaped_s, s, lo_v, hi_v, lo_d, hi_d);
+}
+
 static void test_speed_limit_ramp(void **state)
 {
-    sdre_trajectory_table tb, shaped_tb;
-    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_table tb;
+    sdre_trajectory_smoother s;
     sdre_trajectory_speed_shaping rep;
     const double limit = 0.8;
     double deficit, lo_v, hi_v, lo_d, hi_d;
@@ -668,12 +684,7 @@ static void test_speed_limit_ramp(void **state)
     /* the rise is 0.5 m in 0.5 s at 1 m/s; at 0.8 m/s it takes 0.625 s: D about 0.1 m less the
      * smoothing of the corners */
     assert_true(deficit > 0.09 && deficit < 0.1);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, limit, limit, 0.5, sh_out, sh_work, &rep),
-                     SDRE_OK);
-    shaped_tb = tb;
-    shaped_tb.position_m = sh_out;
-    assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
-    smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+    shape_and_measure(&tb, &s, limit, limit, 0.5, &rep, &lo_v, &hi_v, &lo_d, &hi_d);
     /* speed-limited to what the passes leave of the kernel's overshoot at the ramp's sharp
      * corners (2.6 % measured), and running at the limit; the dip below 0 (2 % measured) is the
      * fourth-order kernel's own at a corner of the table */
@@ -705,8 +716,8 @@ static void test_speed_limit_lead_share(void **state)
     /* the kernel's overshoot of the limit and dip below 0 at the shaped ramp's corners: a
      * lone follower turns more sharply than the mean of two (2.6 % and 4.6 % measured) */
     static const double overshoot[3] = {0.04, 0.06, 0.06};
-    sdre_trajectory_table tb, shaped_tb;
-    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_table tb;
+    sdre_trajectory_smoother s;
     sdre_trajectory_speed_shaping rep;
     const double limit = 0.8;
     double deficit, lo_v, hi_v, lo_d, hi_d;
@@ -716,13 +727,7 @@ static void test_speed_limit_lead_share(void **state)
     deficit = deficit_beyond(&s, 1.0, limit);
     for (k = 0; k < 3; ++k) {
         const double share = shares[k];
-        assert_int_equal(
-            sdre_trajectory_limit_speed(&s, limit, limit, share, sh_out, sh_work, &rep),
-            SDRE_OK);
-        shaped_tb = tb;
-        shaped_tb.position_m = sh_out;
-        assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
-        smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+        shape_and_measure(&tb, &s, limit, limit, share, &rep, &lo_v, &hi_v, &lo_d, &hi_d);
         assert_true(hi_v <= limit * (1.0 + overshoot[k]) && hi_v >= limit);
         assert_true(lo_v >= -overshoot[k] * limit);
         /* to 3 % of D, the symmetric case's accuracy (test_speed_limit_ramp) */
@@ -733,19 +738,15 @@ static void test_speed_limit_lead_share(void **state)
 
 static void test_speed_limit_directions(void **state)
 {
-    sdre_trajectory_table tb, shaped_tb;
-    sdre_trajectory_smoother s, shaped_s;
+    sdre_trajectory_table tb;
+    sdre_trajectory_smoother s;
     sdre_trajectory_speed_shaping rep;
     double lo_v, hi_v, lo_d, hi_d;
     size_t i;
     (void)state;
     /* a falling ramp: the fall limit acts, the rise limit does not */
     ramp_table(-1.0, &tb, &s);
-    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.8, 0.5, sh_out, sh_work, &rep), SDRE_OK);
-    shaped_tb = tb;
-    shaped_tb.position_m = sh_out;
-    assert_int_equal(sdre_trajectory_smoother_init(&shaped_s, &shaped_tb, 8.0), SDRE_OK);
-    smoothed_extremes(&shaped_s, &s, &lo_v, &hi_v, &lo_d, &hi_d);
+    shape_and_measure(&tb, &s, 0.5, 0.8, 0.5, &rep, &lo_v, &hi_v, &lo_d, &hi_d);
     assert_true(lo_v >= -0.8 * 1.04 && lo_v <= -0.8);
     assert_true(hi_v <= 0.03 * 0.8);
     ASSERT_CLOSE(rep.largest_shift_m, 0.5 * deficit_beyond(&s, -1.0, 0.8), 0.06, 0.0);
