@@ -182,8 +182,9 @@ typedef struct sdre_trajectory_speed_shaping {
  * by up to (1 - s) D after it. At s = 1/2 that is D/2 either side, the least any speed-limited
  * motion can reach, with no phase lag; a larger s leaves room for the piston's own lag at the
  * valve's limit (SDRE_TRAJECTORY_SHAPING_LEAD_SHARE). The shaped table is the table plus m - Y:
- * the smoother of it gives Y's own smoothing plus that of the correction. The limiter works on Y rather than on the samples so that a record's noise floor,
- * fast from sample to sample, does not take up the speed margin. Smoothing the correction lets a
+ * the smoother of it gives Y's own smoothing plus that of the correction. The limiter works on Y
+ * rather than on the samples so that a record's noise floor, fast from sample to sample, does not
+ * take up the speed margin. Smoothing the correction lets a
  * narrow stretch overshoot the limit, so the pass is repeated on the shaped table's own smoothed
  * reference, SDRE_TRAJECTORY_SHAPING_PASSES times in all. Where Y stays inside the limits,
  * m = Y and the sample is copied bit for bit; a table inside the limits takes one pass and comes
@@ -206,8 +207,7 @@ typedef struct sdre_trajectory_speed_shaping {
  * @return SDRE_OK (@p shaped_m and @p report written, @p work_m clobbered); SDRE_INVALID_INPUT
  *         for NULL @p smoother, @p shaped_m or @p work_m, a smoother not initialised, a limit
  *         not finite or <= 0, a lead share outside [0, 1] or NaN, or two of the three arrays
- *         the same (@p shaped_m, @p work_m and
- *         @p report untouched).
+ *         the same (@p shaped_m, @p work_m and @p report untouched).
  */
 sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
                                         double rise_limit_m_s, double fall_limit_m_s,

@@ -672,12 +672,15 @@ static void shape_and_measure(const sdre_trajectory_table *tb, const sdre_trajec
 
 static void test_speed_limit_ramp(void **state)
 {
+    static const double shares[3] = {0.6, 1.0, 0.0};
+    static const double overshoot[3] = {0.04, 0.06, 0.06};
     sdre_trajectory_table tb;
     sdre_trajectory_smoother s;
     sdre_trajectory_speed_shaping rep;
     const double limit = 0.8;
     double deficit, lo_v, hi_v, lo_d, hi_d;
     size_t i;
+    int k;
     (void)state;
     ramp_table(1.0, &tb, &s);
     deficit = deficit_beyond(&s, 1.0, limit);
@@ -705,34 +708,17 @@ static void test_speed_limit_ramp(void **state)
         }
     }
     assert_true(rep.shifted_samples > 100u && rep.shifted_samples < SHAPE_N);
-}
-
-/* The lead share s: the shaped motion leads by s D before the stretch and lags by (1 - s) D
- * after it (the followers' weighted mean), still speed-limited; s = 1 is the backward follower
- * alone (no lag after), s = 0 the forward one (no lead before). */
-static void test_speed_limit_lead_share(void **state)
-{
-    static const double shares[3] = {0.6, 1.0, 0.0};
-    /* the kernel's overshoot of the limit and dip below 0 at the shaped ramp's corners: a
-     * lone follower turns more sharply than the mean of two (2.6 % and 4.6 % measured) */
-    static const double overshoot[3] = {0.04, 0.06, 0.06};
-    sdre_trajectory_table tb;
-    sdre_trajectory_smoother s;
-    sdre_trajectory_speed_shaping rep;
-    const double limit = 0.8;
-    double deficit, lo_v, hi_v, lo_d, hi_d;
-    int k;
-    (void)state;
-    ramp_table(1.0, &tb, &s);
-    deficit = deficit_beyond(&s, 1.0, limit);
+    /* another lead share s: the motion leads by s D before the stretch and lags by (1 - s) D
+     * after it (the followers' weighted mean), still speed-limited; s = 1 is the backward
+     * follower alone (no lag after), s = 0 the forward one (no lead before); to 3 % of D, as
+     * the even spread above. A lone follower turns more sharply than the mean of two: the
+     * kernel's overshoot of the limit and dip below 0 are 2.6 % and 4.6 % measured. */
     for (k = 0; k < 3; ++k) {
-        const double share = shares[k];
-        shape_and_measure(&tb, &s, limit, limit, share, &rep, &lo_v, &hi_v, &lo_d, &hi_d);
+        shape_and_measure(&tb, &s, limit, limit, shares[k], &rep, &lo_v, &hi_v, &lo_d, &hi_d);
         assert_true(hi_v <= limit * (1.0 + overshoot[k]) && hi_v >= limit);
         assert_true(lo_v >= -overshoot[k] * limit);
-        /* to 3 % of D, the symmetric case's accuracy (test_speed_limit_ramp) */
-        assert_true(fabs(hi_d - share * deficit) <= 0.03 * deficit);
-        assert_true(fabs(-lo_d - (1.0 - share) * deficit) <= 0.03 * deficit);
+        assert_true(fabs(hi_d - shares[k] * deficit) <= 0.03 * deficit);
+        assert_true(fabs(-lo_d - (1.0 - shares[k]) * deficit) <= 0.03 * deficit);
     }
 }
 
@@ -843,7 +829,6 @@ int main(void)
         cmocka_unit_test(test_smoother_derivatives_consistent),
         cmocka_unit_test(test_smoother_ends_and_steps),
         cmocka_unit_test(test_speed_limit_ramp),
-        cmocka_unit_test(test_speed_limit_lead_share),
         cmocka_unit_test(test_speed_limit_directions),
         cmocka_unit_test(test_speed_limit_statuses),
     };

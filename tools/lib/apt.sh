@@ -2,6 +2,9 @@
 # One way for the project's scripts (tools/sil, tools/test, tools/test-targets) to get Debian
 # packages: source this file, then
 #   sdre_missing_packages PKG...   prints the packages that are not installed, one a line
+#   sdre_ppc_libc_ok               true when powerpc-linux-gnu-gcc is there with its C library's
+#                                  start files (libc6-dev-powerpc-cross, only recommended by
+#                                  gcc-powerpc-linux-gnu, so --no-install-recommends leaves it out)
 #   sdre_apt_install PKG...        installs those of PKG that are missing (apt-get update once),
 #                                  as root or through password-less sudo; returns 1 when it
 #                                  cannot (not root, no sudo, no apt-get, or apt-get failed)
@@ -16,6 +19,11 @@ sdre_missing_packages() {
   for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
   done
+}
+
+sdre_ppc_libc_ok() {
+  command -v powerpc-linux-gnu-gcc >/dev/null 2>&1 &&
+    [ -f "$(powerpc-linux-gnu-gcc -print-file-name=crt1.o)" ]
 }
 
 sdre_apt_install() {
