@@ -287,6 +287,23 @@ static size_t shaping_pass(const sdre_trajectory_smoother *s, double rise, doubl
     return changed;
 }
 
+/* Half the largest excess of the table's travel over the limits' on one interval (the report's
+ * least_error_m): with g = y - rise t, the rise beyond the limit from sample j to sample i is
+ * g_i - g_j, largest against the running minimum of g; the same for a fall with -y. */
+static double least_error(const sdre_trajectory_table *tb, double rise, double fall)
+{
+    double lowest_rise = tb->position_m[0], lowest_fall = -tb->position_m[0], largest = 0.0;
+    size_t i;
+    for (i = 1u; i < tb->count; ++i) {
+        const double g_rise = tb->position_m[i] - rise * (double)i;
+        const double g_fall = -tb->position_m[i] - fall * (double)i;
+        largest = fmax(largest, fmax(g_rise - lowest_rise, g_fall - lowest_fall));
+        lowest_rise = fmin(lowest_rise, g_rise);
+        lowest_fall = fmin(lowest_fall, g_fall);
+    }
+    return 0.5 * largest;
+}
+
 sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother,
                                         double rise_limit_m_s, double fall_limit_m_s,
                                         double lead_share, double *shaped_m, double *work_m,
@@ -330,6 +347,7 @@ sdre_status sdre_trajectory_limit_speed(const sdre_trajectory_smoother *smoother
     if (report != NULL) {
         report->largest_shift_m = largest;
         report->shifted_samples = shifted;
+        report->least_error_m = least_error(&smoother->table, rise, fall);
     }
     return SDRE_OK;
 }

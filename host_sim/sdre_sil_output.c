@@ -307,6 +307,9 @@ void sdre_sil_metrics_list(const sdre_sil_result *r, sdre_sil_metric list[SDRE_S
                                                     : (double)NAN);
     list[n++] = count("speed_shaping_samples", r->shaping_shifted_samples);
     list[n++] = number("speed_shaping_lead_share", r->shaping_lead_share);
+    list[n++] = number("speed_shaping_least_error_m", isfinite(r->shaping_rise_limit_m_s)
+                                                          ? r->shaping_least_error_m
+                                                          : (double)NAN);
     list[n++] = count("faults", m->faults);
     list[n++] = number("first_fault_s", m->first_fault_s);
     list[n] = text("fault_names", r->fault_names_text);
@@ -439,6 +442,16 @@ void sdre_sil_table_print(const sdre_sil_options *o, const sdre_sil_result *r,
          (unsigned)m->fault_ticks, (unsigned)m->faults);
     emit(print, user, "  %-30s %12u (command at a DAC limit)\n", "saturated ticks",
          (unsigned)m->saturated_ticks);
+    if (r->shaping_shifted_samples > 0u) {
+        /* a file beyond the valve's speed: what the shaping did, and what no motion beats */
+        emit(print, user,
+             "  %-30s %12u (shaped to %.4g / %.4g m/s, by at most %.3g mm)\n"
+             "  %-30s %12.6g (no motion within those speeds comes closer to the file)\n",
+             "speed-shaped samples", (unsigned)r->shaping_shifted_samples,
+             r->shaping_rise_limit_m_s, r->shaping_fall_limit_m_s,
+             r->shaping_largest_shift_m * 1e3, "least error possible (m)",
+             r->shaping_least_error_m);
+    }
     if (r->fault_name_count > 0u) {
         emit(print, user, "  %-30s %12.6g s (%s)\n", "first fault", m->first_fault_s,
              r->fault_names_text);

@@ -58,7 +58,7 @@ typedef struct sdre_sil_metric {
 } sdre_sil_metric;
 
 /** Entries of sdre_sil_metrics_list(). */
-#define SDRE_SIL_METRIC_COUNT 52u
+#define SDRE_SIL_METRIC_COUNT 53u
 
 /** @brief The metrics of @p r, in the order of the JSON file: the settings that shaped the run,
  *         then the paper's metrics, the bound, the counters, the faults (first_fault_s: time of

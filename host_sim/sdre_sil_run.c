@@ -243,6 +243,7 @@ static sdre_sil_run_status shape_trajectory(const sdre_sil_options *o, sdre_sim_
     result->shaping_lead_share = o->speed_shaping_lead_share;
     result->shaping_largest_shift_m = shaping.largest_shift_m;
     result->shaping_shifted_samples = shaping.shifted_samples;
+    result->shaping_least_error_m = shaping.least_error_m;
     if (shaping.shifted_samples == 0u) {
         free(*shaped);
         *shaped = NULL;

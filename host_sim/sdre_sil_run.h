@@ -56,6 +56,8 @@ typedef struct sdre_sil_result {
     double shaping_lead_share;      /**< the share of a shortfall led by (--speed-shaping-lead) */
     double shaping_largest_shift_m; /**< max |shaped - file| (m); 0: nothing reshaped */
     size_t shaping_shifted_samples; /**< samples the shaping moved */
+    double shaping_least_error_m;   /**< the least max |y - file| of any motion within the
+                                         limits (sdre_trajectory_speed_shaping::least_error_m) */
     sdre_sim_sil_outcome outcome;
     sdre_status controller_init_status; /**< of sdre_controller_init() */
     sdre_sim_metrics metrics;       /**< wall_seconds included */

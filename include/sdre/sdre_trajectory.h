@@ -149,6 +149,15 @@ sdre_status sdre_trajectory_smoother_eval(const sdre_trajectory_smoother *s, dou
 typedef struct sdre_trajectory_speed_shaping {
     double largest_shift_m; /**< max |shaped - table| over the samples (m) */
     size_t shifted_samples; /**< samples whose position changed */
+    /** The least max |y - table| that any motion within the limits can reach against the
+     *  table's linear interpolation (m): half the largest amount by which the table rises more
+     *  than rise_limit x T, or falls more than fall_limit x T, over an interval of length T. A
+     *  motion must make up that amount inside the interval, so it is that far behind at one
+     *  end or ahead at the other; the table's samples are the interpolation's corners, so the
+     *  samples give it exactly. 0 when no such interval exists. Whatever the controller, a
+     *  record's max error is at least this; a piston that needs time to reach its limit speed
+     *  adds to it. */
+    double least_error_m;
 } sdre_trajectory_speed_shaping;
 
 /** Passes of sdre_trajectory_limit_speed() over a table it changes. Smoothing the first pass's
@@ -189,6 +198,9 @@ typedef struct sdre_trajectory_speed_shaping {
  * reference, SDRE_TRAJECTORY_SHAPING_PASSES times in all. Where Y stays inside the limits,
  * m = Y and the sample is copied bit for bit; a table inside the limits takes one pass and comes
  * out unchanged.
+ *
+ * The report also gives the least error any motion within the limits can reach against the
+ * table (sdre_trajectory_speed_shaping::least_error_m), from one more pass over the samples.
  *
  * Cost: two smoother evaluations per sample and pass (sdre_trajectory_smoother_eval()), at most
  * 2 x SDRE_TRAJECTORY_SHAPING_PASSES per sample: about 1 s on a desktop core for 21 s of a 1 kHz

@@ -398,6 +398,8 @@ static void fuzz_trajectory(const uint8_t *data, size_t size, uint8_t flags)
             FUZZ_CHECK(isfinite(result.shaping_largest_shift_m) &&
                        result.shaping_largest_shift_m >= 0.0);
             FUZZ_CHECK(result.shaping_shifted_samples <= result.trajectory_samples);
+            FUZZ_CHECK(isfinite(result.shaping_least_error_m) &&
+                       result.shaping_least_error_m >= 0.0);
         }
     }
     FUZZ_CHECK(result.config.reference.trajectory.time_s == NULL);

@@ -1,14 +1,18 @@
 # A band-limited displacement record (make_record.py) through sdre-sil's tracking mode:
 #   cmake -DPYTHON=python3 -DGENERATOR=make_record.py -DTOOL=sdre-sil -DCAPACITY=record_capacity
 #         -DWORK=dir -DSEED=11 -DPEAK_SPEED=0.3 -DRATE=1000 -DBANDWIDTH_HZ=8 -DMAX_ERROR_M=5e-4
-#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75] [-DEVEN_RATIO=0.9]]   -P this
+#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75] [-DEVEN_RATIO=0.9] [-DEXCESS_M=2.5e-4]]   -P this
 # The run must complete, finite, fault-free, inside the 0.19 m stroke, with max |y - y_table| at
 # most MAX_ERROR_M. Without BEYOND the record must be inside the valve's capacity (deficit 0 by
 # record_capacity) and the speed shaping must leave it untouched; with BEYOND it must be beyond
 # (deficit > 0) and shaped, and with UNSHAPED_RATIO the same run without the shaping
 # (--speed-shaping 0) must be worse by that factor: the shaping earns its place; with EVEN_RATIO
 # so must the same run with the shortfall spread evenly (--speed-shaping-lead 0.5): the default
-# lead earns its place.
+# lead earns its place. With BEYOND the shaping's least error (speed_shaping_least_error_m, the
+# least max error any motion within the speed limits can reach against the file) must be
+# record_capacity's brute force over every pair of samples, to 1e-9 m; the run's max error can
+# be no less (to the 2 % by which the plant's speed may pass the model's limits) and, with
+# EXCESS_M, at most that much more.
 #   cmake ... -DMODE=deterministic -P this: the same seed gives the same file, another seed not.
 file(MAKE_DIRECTORY ${WORK})
 set(record ${WORK}/record.csv)
@@ -69,7 +73,8 @@ function(run_record prefix)
   file(READ ${json} j)
   foreach(key completed max_abs_error_m rms_error_m max_abs_position_run_m max_abs_u_V faults
               fault_ticks saturated_ticks speed_limit_rise_m_s speed_shaping_shift_m
-              speed_shaping_samples speed_shaping_lead_share)
+              speed_shaping_samples speed_shaping_lead_share speed_shaping_least_error_m
+              speed_limit_fall_m_s)
     string(JSON value ERROR_VARIABLE missing GET "${j}" ${key})
     if(missing)
       set(value "n/a")
@@ -102,6 +107,40 @@ if(BEYOND)
   endif()
   if(NOT speed_shaping_samples GREATER 0)
     message(FATAL_ERROR "a record beyond the capacity was not shaped")
+  endif()
+  execute_process(COMMAND ${CAPACITY} ${record} ${BANDWIDTH_HZ} ${speed_limit_rise_m_s}
+                          ${speed_limit_fall_m_s}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE brute ERROR_VARIABLE brute_err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "record_capacity with limits: exit ${rc}\n${brute_err}")
+  endif()
+  string(JSON least_brute GET "${brute}" least_error_m)
+  set(excess_bound "${EXCESS_M}")
+  if(NOT DEFINED EXCESS_M)
+    set(excess_bound 1)
+  endif()
+  execute_process(COMMAND ${PYTHON} -B -c
+                          "l=${speed_shaping_least_error_m}; b=${least_brute}; e=${max_abs_error_m}
+print(int(abs(l - b) <= 1e-9), int(e >= 0.98 * b), int(e - b <= ${excess_bound}), '%.3f' % ((e - b) * 1e3))"
+                  OUTPUT_VARIABLE verdict OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REPLACE " " ";" verdict "${verdict}")
+  list(GET verdict 0 same)
+  list(GET verdict 1 not_below)
+  list(GET verdict 2 within_excess)
+  list(GET verdict 3 excess_mm)
+  message(STATUS "least error of any motion within the limits: ${speed_shaping_least_error_m} m "
+                 "(brute force ${least_brute} m); the run is ${excess_mm} mm above it")
+  if(NOT same EQUAL 1)
+    message(FATAL_ERROR "the shaping's least error ${speed_shaping_least_error_m} m is not the "
+                        "brute force's ${least_brute} m")
+  endif()
+  if(NOT not_below EQUAL 1)
+    message(FATAL_ERROR "max |error| ${max_abs_error_m} m below the least error of any motion "
+                        "within the limits, ${least_brute} m: the metrics or the bound are wrong")
+  endif()
+  if(NOT within_excess EQUAL 1)
+    message(FATAL_ERROR "max |error| ${max_abs_error_m} m more than ${EXCESS_M} m above the least "
+                        "error of any motion within the limits, ${least_brute} m")
   endif()
 else()
   if(NOT deficit EQUAL 0)

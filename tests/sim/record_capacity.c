@@ -1,5 +1,6 @@
-/* record_capacity FILE BANDWIDTH_HZ: how far a trajectory file asks more speed of the default rig
- * than its valve can give, as a JSON object on stdout (exit 0; 1 on a bad file or bandwidth).
+/* record_capacity FILE BANDWIDTH_HZ [RISE_M_S FALL_M_S]: how far a trajectory file asks more speed
+ * of the default rig than its valve can give, as a JSON object on stdout (exit 0; 1 on a bad file,
+ * bandwidth or limit).
  *
  * The reference is the firmware's smoother of the file at BANDWIDTH_HZ (what the tracking mode
  * follows), evaluated every 0.1 ms. At each instant the load the motion needs is
@@ -14,6 +15,12 @@
  *   peak_speed_m_s         max |y'| of the smoothed reference
  *   capacity_deficit_m     the largest shortfall of one stretch (0: inside the capacity)
  *   time_above_capacity_s  total time with |y'| above the capacity
+ *   least_error_m          with RISE_M_S and FALL_M_S: the least max |y - file| of any motion
+ *                          whose speed stays within them, against the file's linear
+ *                          interpolation: half the largest (y_i - y_j) - RISE (t_i - t_j) or
+ *                          (y_j - y_i) - FALL (t_i - t_j) over every pair of samples j < i, by
+ *                          brute force (the firmware's speed shaping reports the same figure
+ *                          from a running minimum)
  */
 #include <math.h>
 #include <stdio.h>
@@ -42,11 +49,21 @@ int main(int argc, char **argv)
     double spool_pos_V, spool_neg_V;
     long k, steps;
 
-    if (argc != 3) {
-        fprintf(stderr, "usage: record_capacity FILE BANDWIDTH_HZ\n");
+    double rise_m_s = 0.0, fall_m_s = 0.0;
+
+    if (argc != 3 && argc != 5) {
+        fprintf(stderr, "usage: record_capacity FILE BANDWIDTH_HZ [RISE_M_S FALL_M_S]\n");
         return 1;
     }
     bandwidth_hz = atof(argv[2]);
+    if (argc == 5) {
+        rise_m_s = atof(argv[3]);
+        fall_m_s = atof(argv[4]);
+        if (!(rise_m_s > 0.0) || !(fall_m_s > 0.0)) {
+            fprintf(stderr, "record_capacity: limits must be > 0\n");
+            return 1;
+        }
+    }
     f = fopen(argv[1], "r");
     if (f == NULL || fgets(line, sizeof line, f) == NULL) {
         fprintf(stderr, "record_capacity: cannot read %s\n", argv[1]);
@@ -113,7 +130,20 @@ int main(int argc, char **argv)
         }
     }
     printf("{\"peak_speed_m_s\": %.9g, \"capacity_deficit_m\": %.9g, "
-           "\"time_above_capacity_s\": %.9g}\n",
+           "\"time_above_capacity_s\": %.9g",
            peak, worst, above_s);
+    if (argc == 5) {
+        double largest = 0.0;
+        size_t i, j;
+        for (i = 1u; i < n; ++i) {
+            for (j = 0u; j < i; ++j) {
+                const double span_s = t[i] - t[j];
+                largest = fmax(largest, (y[i] - y[j]) - rise_m_s * span_s);
+                largest = fmax(largest, (y[j] - y[i]) - fall_m_s * span_s);
+            }
+        }
+        printf(", \"least_error_m\": %.9g", 0.5 * largest);
+    }
+    printf("}\n");
     return 0;
 }

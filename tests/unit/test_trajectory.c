@@ -757,6 +757,69 @@ static void test_speed_limit_directions(void **state)
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
 }
 
+/* The least error any motion within the limits reaches against a table, by brute force over
+ * every pair of samples (the firmware keeps a running minimum instead). */
+static double least_error_brute(const double *y, size_t n, double dt, double rise, double fall)
+{
+    double largest = 0.0;
+    size_t i, j;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double span = (double)(i - j) * dt;
+            largest = fmax(largest, (y[i] - y[j]) - rise * span);
+            largest = fmax(largest, (y[j] - y[i]) - fall * span);
+        }
+    }
+    return 0.5 * largest;
+}
+
+static void test_speed_limit_least_error(void **state)
+{
+    sdre_trajectory_table tb;
+    sdre_trajectory_smoother s;
+    sdre_trajectory_speed_shaping rep;
+    uint32_t lcg = 12345u;
+    size_t i;
+    (void)state;
+    /* a ramp of 1 m/s for 0.5 s against 0.8 m/s: it rises 0.1 m more than the limit allows,
+     * so the closest motion is 0.05 m behind at its end or ahead at its start */
+    ramp_table(1.0, &tb, &s);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.8, 0.8, 0.6, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    ASSERT_CLOSE(rep.least_error_m, 0.05, 1e-12, 0.0);
+    /* the shaped table is a motion near the limit, so it cannot beat the bound; spread evenly
+     * it comes within the passes' 6 % of it (largest shift above) */
+    assert_true(rep.largest_shift_m >= rep.least_error_m);
+    /* the rise limit alone acts on a rise, the fall limit alone on a fall */
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.8, 0.1, 0.6, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    ASSERT_CLOSE(rep.least_error_m, 0.05, 1e-12, 0.0);
+    ramp_table(-1.0, &tb, &s);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.8, 0.5, 0.6, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    ASSERT_CLOSE(rep.least_error_m, 0.125, 1e-12, 0.0);
+    /* a table inside the limits: no interval asks too much */
+    for (i = 0; i < SHAPE_N; ++i) {
+        sh_y[i] = 0.05 * sin(2.0 * PI * sh_t[i]);
+    }
+    assert_int_equal(sdre_trajectory_smoother_init(&s, &tb, 8.0), SDRE_OK);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, 0.6, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    assert_true(rep.least_error_m == 0.0);
+    /* a random walk (steps of up to +-5 mm at 200 Hz, up to 1 m/s), against the brute force */
+    sh_y[0] = 0.0;
+    for (i = 1; i < 600; ++i) {
+        lcg = lcg * 1664525u + 1013904223u;
+        sh_y[i] = sh_y[i - 1] + 0.005 * ((double)(lcg >> 8) / 8388608.0 - 1.0);
+    }
+    tb.count = 600;
+    assert_int_equal(sdre_trajectory_smoother_init(&s, &tb, 8.0), SDRE_OK);
+    assert_int_equal(sdre_trajectory_limit_speed(&s, 0.3, 0.45, 0.6, sh_out, sh_work, &rep),
+                     SDRE_OK);
+    assert_true(rep.least_error_m > 0.002); /* 4.9 mm: some runs of steps outpace the limits */
+    ASSERT_CLOSE(rep.least_error_m, least_error_brute(sh_y, 600, 0.005, 0.3, 0.45), 1e-12, 0.0);
+}
+
 static void test_speed_limit_statuses(void **state)
 {
     sdre_trajectory_table tb;
@@ -830,6 +893,7 @@ int main(void)
         cmocka_unit_test(test_smoother_ends_and_steps),
         cmocka_unit_test(test_speed_limit_ramp),
         cmocka_unit_test(test_speed_limit_directions),
+        cmocka_unit_test(test_speed_limit_least_error),
         cmocka_unit_test(test_speed_limit_statuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
