@@ -61,6 +61,11 @@ void sdre_svf_update(sdre_svf *f, double input)
     f->last_input = input;
 }
 
+double sdre_estimator_pressure_alpha(double pressure_filter_hz, double tick_s)
+{
+    return 1.0 - exp(-2.0 * SDRE_PI * pressure_filter_hz * tick_s);
+}
+
 void sdre_estimator_init(sdre_estimator *est, double position_filter_hz, double spool_filter_hz,
                          double pressure_filter_hz, double tick_s)
 {
@@ -69,7 +74,7 @@ void sdre_estimator_init(sdre_estimator *est, double position_filter_hz, double 
     }
     sdre_svf_design(&est->position_filter, position_filter_hz, tick_s);
     sdre_svf_design(&est->spool_filter, spool_filter_hz, tick_s);
-    est->pressure_alpha = 1.0 - exp(-2.0 * SDRE_PI * pressure_filter_hz * tick_s);
+    est->pressure_alpha = sdre_estimator_pressure_alpha(pressure_filter_hz, tick_s);
     est->pressure_filtered_Pa = 0.0;
     est->primed = false;
 }

@@ -100,6 +100,15 @@ typedef struct sdre_estimator {
 } sdre_estimator;
 
 /**
+ * @brief The P_L low-pass coefficient alpha = 1 - e^{-2 pi f T} of the bandwidth @p
+ *        pressure_filter_hz (Hz) at the tick @p tick_s (s): the recursion y += alpha (u - y)
+ *        lags a slow input by (1 - alpha) / alpha ticks (the tracking demand compensates that).
+ * @return alpha, in (0, 1) for a bandwidth and a tick that are finite and positive (the
+ *         controller's configuration check guarantees both; others are not checked).
+ */
+double sdre_estimator_pressure_alpha(double pressure_filter_hz, double tick_s);
+
+/**
  * @brief Design the filters for the tick @p tick_s (s) and the bandwidths (Hz) of the position
  *        SVF, the spool SVF and the P_L low-pass; all estimates 0, not primed.
  *

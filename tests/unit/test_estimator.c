@@ -58,6 +58,9 @@ static void test_pressure_low_pass_step(void **state)
     }
     sdre_estimator_state(&est, x);
     ASSERT_CLOSE(x[SDRE_X_PL], (1.0 - pow(1.0 - alpha, 10.0)) * step, 1e-13, 0.0);
+    /* the coefficient the demand's lag is computed from is the filter's own */
+    ASSERT_CLOSE(sdre_estimator_pressure_alpha(f, TICK), est.pressure_alpha, 1e-15, 0.0);
+    ASSERT_CLOSE(sdre_estimator_pressure_alpha(f, TICK), 0.466512, 1e-6, 0.0);
 }
 
 /* Continuous critically damped filter w^2 / (s + w)^2 primed at rest at u0, input
