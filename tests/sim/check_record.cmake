@@ -1,7 +1,8 @@
 # A band-limited displacement record (make_record.py) through sdre-sil's tracking mode:
 #   cmake -DPYTHON=python3 -DGENERATOR=make_record.py -DTOOL=sdre-sil -DCAPACITY=record_capacity
 #         -DWORK=dir -DSEED=11 -DPEAK_SPEED=0.3 -DRATE=1000 -DBANDWIDTH_HZ=8 -DMAX_ERROR_M=5e-4
-#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75] [-DEVEN_RATIO=0.9] [-DEXCESS_M=2.5e-4]]   -P this
+#         [-DBEYOND=ON [-DUNSHAPED_RATIO=0.75] [-DEVEN_RATIO=0.9] [-DEXCESS_M=2.5e-4]
+#          [-DLEAST_ABOVE_M=1.25e-3]]   -P this
 # The run must complete, finite, fault-free, inside the 0.19 m stroke, with max |y - y_table| at
 # most MAX_ERROR_M. Without BEYOND the record must be inside the valve's capacity (deficit 0 by
 # record_capacity) and the speed shaping must leave it untouched; with BEYOND it must be beyond
@@ -12,7 +13,8 @@
 # least max error any motion within the speed limits can reach against the file) must be
 # record_capacity's brute force over every pair of samples, to 1e-9 m; the run's max error can
 # be no less (to the 2 % by which the plant's speed may pass the model's limits) and, with
-# EXCESS_M, at most that much more.
+# EXCESS_M, at most that much more; with LEAST_ABOVE_M the least error must be above that (a
+# record on which no controller of this valve reaches that error).
 #   cmake ... -DMODE=deterministic -P this: the same seed gives the same file, another seed not.
 file(MAKE_DIRECTORY ${WORK})
 set(record ${WORK}/record.csv)
@@ -137,6 +139,10 @@ print(int(abs(l - b) <= 1e-9), int(e >= 0.98 * b), int(e - b <= ${excess_bound})
   if(NOT not_below EQUAL 1)
     message(FATAL_ERROR "max |error| ${max_abs_error_m} m below the least error of any motion "
                         "within the limits, ${least_brute} m: the metrics or the bound are wrong")
+  endif()
+  if(DEFINED LEAST_ABOVE_M AND NOT least_brute GREATER LEAST_ABOVE_M)
+    message(FATAL_ERROR "the least error of any motion within the limits, ${least_brute} m, is "
+                        "not above ${LEAST_ABOVE_M} m")
   endif()
   if(NOT within_excess EQUAL 1)
     message(FATAL_ERROR "max |error| ${max_abs_error_m} m more than ${EXCESS_M} m above the least "
