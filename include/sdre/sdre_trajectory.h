@@ -152,11 +152,11 @@ typedef struct sdre_trajectory_speed_shaping {
     /** The least max |y - table| that any motion within the limits can reach against the
      *  table's linear interpolation (m): half the largest amount by which the table rises more
      *  than rise_limit x T, or falls more than fall_limit x T, over an interval of length T. A
-     *  motion must make up that amount inside the interval, so it is that far behind at one
-     *  end or ahead at the other; the table's samples are the interpolation's corners, so the
-     *  samples give it exactly. 0 when no such interval exists. Whatever the controller, a
-     *  record's max error is at least this; a piston that needs time to reach its limit speed
-     *  adds to it. */
+     *  motion within the limits falls that much behind the table inside the interval, so its
+     *  errors at the interval's two ends add up to at least that much; the table's samples are
+     *  the interpolation's corners, so the samples give it exactly. 0 when no such interval
+     *  exists. Whatever the controller, a record's max error is at least this; a piston that
+     *  needs time to reach its limit speed adds to it. */
     double least_error_m;
 } sdre_trajectory_speed_shaping;
 
