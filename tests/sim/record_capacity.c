@@ -19,14 +19,15 @@
  *                          whose speed stays within them, against the file's linear
  *                          interpolation: half the largest (y_i - y_j) - RISE (t_i - t_j) or
  *                          (y_j - y_i) - FALL (t_i - t_j) over every pair of samples j < i, by
- *                          brute force (the firmware's speed shaping reports the same figure
- *                          from a running minimum)
+ *                          brute force (least_error_brute.h; the firmware's speed shaping
+ *                          reports the same figure from a running minimum)
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "least_error_brute.h"
 #include "sdre.h"
 #include "sdre_sim_rig.h"
 #include "sdre_trajectory.h"
@@ -133,16 +134,7 @@ int main(int argc, char **argv)
            "\"time_above_capacity_s\": %.9g",
            peak, worst, above_s);
     if (argc == 5) {
-        double largest = 0.0;
-        size_t i, j;
-        for (i = 1u; i < n; ++i) {
-            for (j = 0u; j < i; ++j) {
-                const double span_s = t[i] - t[j];
-                largest = fmax(largest, (y[i] - y[j]) - rise_m_s * span_s);
-                largest = fmax(largest, (y[j] - y[i]) - fall_m_s * span_s);
-            }
-        }
-        printf(", \"least_error_m\": %.9g", 0.5 * largest);
+        printf(", \"least_error_m\": %.9g", least_error_brute(t, y, n, rise_m_s, fall_m_s));
     }
     printf("}\n");
     return 0;

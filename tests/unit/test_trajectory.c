@@ -3,6 +3,7 @@
  * independent monomial expansion of the kernel), white noise (the Parseval bound on derivative
  * noise), steps and the ends of the table; table and smoother statuses. */
 #include "test_util.h"
+#include "least_error_brute.h"
 #include "sdre_trajectory.h"
 
 #include <string.h>
@@ -757,22 +758,6 @@ static void test_speed_limit_directions(void **state)
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.5, 0.5, 0.5, sh_out, sh_work, NULL), SDRE_OK);
 }
 
-/* The least error any motion within the limits reaches against a table, by brute force over
- * every pair of samples (the firmware keeps a running minimum instead). */
-static double least_error_brute(const double *y, size_t n, double dt, double rise, double fall)
-{
-    double largest = 0.0;
-    size_t i, j;
-    for (i = 0; i < n; ++i) {
-        for (j = 0; j < i; ++j) {
-            const double span = (double)(i - j) * dt;
-            largest = fmax(largest, (y[i] - y[j]) - rise * span);
-            largest = fmax(largest, (y[j] - y[i]) - fall * span);
-        }
-    }
-    return 0.5 * largest;
-}
-
 static void test_speed_limit_least_error(void **state)
 {
     sdre_trajectory_table tb;
@@ -787,8 +772,8 @@ static void test_speed_limit_least_error(void **state)
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.8, 0.8, 0.6, sh_out, sh_work, &rep),
                      SDRE_OK);
     ASSERT_CLOSE(rep.least_error_m, 0.05, 1e-12, 0.0);
-    /* the shaped table is a motion near the limit, so it cannot beat the bound; spread evenly
-     * it comes within the passes' 6 % of it (largest shift above) */
+    /* the shaped table is a motion near the limit, so it cannot beat the bound (at the lead
+     * share 0.6 it shifts by about 0.6 of the 0.1 m shortfall) */
     assert_true(rep.largest_shift_m >= rep.least_error_m);
     /* the rise limit alone acts on a rise, the fall limit alone on a fall */
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.8, 0.1, 0.6, sh_out, sh_work, &rep),
@@ -817,7 +802,7 @@ static void test_speed_limit_least_error(void **state)
     assert_int_equal(sdre_trajectory_limit_speed(&s, 0.3, 0.45, 0.6, sh_out, sh_work, &rep),
                      SDRE_OK);
     assert_true(rep.least_error_m > 0.002); /* 4.9 mm: some runs of steps outpace the limits */
-    ASSERT_CLOSE(rep.least_error_m, least_error_brute(sh_y, 600, 0.005, 0.3, 0.45), 1e-12, 0.0);
+    ASSERT_CLOSE(rep.least_error_m, least_error_brute(sh_t, sh_y, 600, 0.3, 0.45), 1e-12, 0.0);
 }
 
 static void test_speed_limit_statuses(void **state)
