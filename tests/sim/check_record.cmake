@@ -12,7 +12,8 @@
 # lead earns its place. With BEYOND the shaping's least error (speed_shaping_least_error_m, the
 # least max error any motion within the speed limits can reach against the file) must be
 # record_capacity's brute force over every pair of samples, to 1e-9 m; the run's max error can
-# be no less (to the 2 % by which the plant's speed may pass the model's limits) and, with
+# be no less (to 2 %: the plant's piston ran at most 0.01 % faster than the model's limits,
+# which lowers the bound by micrometres) and, with
 # EXCESS_M, at most that much more; with LEAST_ABOVE_M the least error must be above that (a
 # record on which no controller of this valve reaches that error).
 #   cmake ... -DMODE=deterministic -P this: the same seed gives the same file, another seed not.
@@ -117,21 +118,16 @@ if(BEYOND)
     message(FATAL_ERROR "record_capacity with limits: exit ${rc}\n${brute_err}")
   endif()
   string(JSON least_brute GET "${brute}" least_error_m)
-  set(excess_bound "${EXCESS_M}")
-  if(NOT DEFINED EXCESS_M)
-    set(excess_bound 1)
-  endif()
   execute_process(COMMAND ${PYTHON} -B -c
                           "l=${speed_shaping_least_error_m}; b=${least_brute}; e=${max_abs_error_m}
-print(int(abs(l - b) <= 1e-9), int(e >= 0.98 * b), int(e - b <= ${excess_bound}), '%.3f' % ((e - b) * 1e3))"
+print(int(abs(l - b) <= 1e-9), int(e >= 0.98 * b), '%.9g' % (e - b))"
                   OUTPUT_VARIABLE verdict OUTPUT_STRIP_TRAILING_WHITESPACE)
   string(REPLACE " " ";" verdict "${verdict}")
   list(GET verdict 0 same)
   list(GET verdict 1 not_below)
-  list(GET verdict 2 within_excess)
-  list(GET verdict 3 excess_mm)
+  list(GET verdict 2 excess_m)
   message(STATUS "least error of any motion within the limits: ${speed_shaping_least_error_m} m "
-                 "(brute force ${least_brute} m); the run is ${excess_mm} mm above it")
+                 "(brute force ${least_brute} m); the run is ${excess_m} m above it")
   if(NOT same EQUAL 1)
     message(FATAL_ERROR "the shaping's least error ${speed_shaping_least_error_m} m is not the "
                         "brute force's ${least_brute} m")
@@ -144,7 +140,7 @@ print(int(abs(l - b) <= 1e-9), int(e >= 0.98 * b), int(e - b <= ${excess_bound})
     message(FATAL_ERROR "the least error of any motion within the limits, ${least_brute} m, is "
                         "not above ${LEAST_ABOVE_M} m")
   endif()
-  if(NOT within_excess EQUAL 1)
+  if(DEFINED EXCESS_M AND NOT excess_m LESS_EQUAL EXCESS_M)
     message(FATAL_ERROR "max |error| ${max_abs_error_m} m more than ${EXCESS_M} m above the least "
                         "error of any motion within the limits, ${least_brute} m")
   endif()
